@@ -1,0 +1,46 @@
+# planharness: `make run` (set-up, then the main job) and `make test` (set-up, then every test).
+# Everything installs into .venv from the project's own files; nothing is installed by hand.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+PIP    := $(PY) -m pip
+STAMP  := $(VENV)/.installed
+PLUGINS := $(wildcard plugins/*/pyproject.toml)
+
+.PHONY: setup run test test-slow bench lint clean
+
+$(STAMP): pyproject.toml $(PLUGINS)
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q -e '.[test,dev]' $(foreach p,$(dir $(PLUGINS)),-e $(p))
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+# The main job. Until the suites issue lands this is the demo plan: the exact any-angle optimum
+# and 8-connected A* on the dense paper map, each written as a picture under reports/demo/.
+run: setup
+	$(VENV)/bin/harness list
+	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
+		--planner exact --plot reports/demo/exact.png
+	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
+		--planner astar --plot reports/demo/astar.png
+
+lint: setup
+	$(VENV)/bin/ruff check src plugins tests
+	$(VENV)/bin/mypy
+
+# Every test except those marked slow; benchmark bodies run once (--benchmark-disable) so they keep working.
+test: setup lint
+	$(PY) -m pytest -q -m "not slow" --benchmark-disable
+
+test-slow: setup
+	$(PY) -m pytest -q -m slow --benchmark-disable
+
+# Timing figures: medians over many rounds (the machine is shared and noisy).
+bench: setup
+	$(PY) -m pytest -q tests/benchmarks --benchmark-only \
+		--benchmark-columns=median,iqr,min,rounds --benchmark-sort=name
+
+clean:
+	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .benchmarks

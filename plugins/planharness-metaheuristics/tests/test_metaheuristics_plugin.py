@@ -1,0 +1,9 @@
+"""planharness-metaheuristics is discovered through its entry point, like any third-party plugin."""
+
+from planharness.plugins import make_plugin_manager
+
+
+def test_entry_point_registers_the_plugin() -> None:
+    pm = make_plugin_manager()
+    assert pm.is_registered(pm.get_plugin("metaheuristics"))
+    assert pm.distributions["metaheuristics"][0] == "planharness-metaheuristics"

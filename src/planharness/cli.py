@@ -1,0 +1,248 @@
+"""The ``harness`` command: thin, it parses, calls the library and prints.
+
+Every error a user can cause prints one line on stderr and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from planharness.errors import ConfigError, UserError
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (its default prints the whole usage block)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="harness", description="Compare mobile-robot path planners.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p_list = sub.add_parser("list", help="registered planners, map loaders, metrics, executors, maps")
+    p_list.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p_plan = sub.add_parser("plan", help="plan one path and check it with the exact rule")
+    p_plan.add_argument("map", help="a map file (.map, .yaml, .txt) or a built-in map name")
+    p_plan.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"),
+                        help="start in metres, in the map's world frame")
+    p_plan.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"))
+    p_plan.add_argument("--planner", required=True, help="a global planner id (harness list)")
+    p_plan.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a planner parameter (TOML literal); repeatable")
+    p_plan.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p_plan.add_argument("--max-iterations", type=int, default=None)
+    p_plan.add_argument("--max-evaluations", type=int, default=None)
+    p_plan.add_argument("--max-time", type=float, default=None, metavar="SECONDS")
+    p_plan.add_argument("--radius", type=float, default=0.0,
+                        help="robot radius in metres: plan on the grid inflated by it")
+    p_plan.add_argument("--unknown", choices=("occupied", "free"), default="occupied",
+                        help="how unknown cells of ROS maps count (default occupied)")
+    p_plan.add_argument("--no-prune", action="store_true",
+                        help="skip redundant-node elimination (SPEC §4)")
+    p_plan.add_argument("--json", action="store_true", help="print one JSON object")
+    p_plan.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
+                        help="draw the map, the path and its nodes")
+
+    p_read = sub.add_parser("readings", help="every SPEC Reading the code implements")
+    p_read.add_argument("--json", action="store_true")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        handler = {"list": cmd_list, "plan": cmd_plan, "readings": cmd_readings}[args.command]
+        return handler(args)
+    except UserError as exc:
+        print(f"harness: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("harness: interrupted", file=sys.stderr)
+        return 130
+
+
+# -- list -----------------------------------------------------------------------------------------
+def cmd_list(args: argparse.Namespace) -> int:
+    from planharness.maps.builtin import builtin_map_names
+    from planharness.plugins import load_registry
+
+    reg = load_registry()
+    data: dict[str, Any] = {
+        "planners": [{"id": e.id, "kind": e.item.specs.kind, "distribution": e.distribution,
+                      "version": e.version, "plugin": e.plugin,
+                      "description": _first_line(e.item.__doc__)} for e in reg.planners],
+        "map_loaders": [{"id": e.id, "suffixes": list(e.item.suffixes),
+                         "distribution": e.distribution, "version": e.version,
+                         "description": e.item.description} for e in reg.map_loaders],
+        "metrics": [{"id": e.id, "unit": e.item.unit, "better": e.item.better,
+                     "distribution": e.distribution} for e in reg.metrics],
+        "executors": [{"id": e.id, "distribution": e.distribution, "version": e.version,
+                       "description": e.item.description} for e in reg.executors],
+        "plugins": _plugins(reg),
+        "maps": builtin_map_names(),
+    }
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    for title, rows, cols in (
+        ("Plugins", data["plugins"], ("name", "distribution", "version", "hooks")),
+        ("Planners", data["planners"], ("id", "kind", "distribution", "version", "description")),
+        ("Map loaders", data["map_loaders"], ("id", "suffixes", "distribution", "version")),
+        ("Metrics", data["metrics"], ("id", "unit", "better", "distribution")),
+        ("Executors", data["executors"], ("id", "distribution", "version", "description")),
+    ):
+        table = Table(title=title, title_justify="left")
+        for col in cols:
+            table.add_column(col)
+        for row in rows:
+            table.add_row(*(", ".join(v) if isinstance(v, list) else str(v)
+                            for v in (row[c] for c in cols)))
+        console.print(table)
+    console.print("[bold]Built-in maps:[/bold] " + ", ".join(data["maps"]))
+    return 0
+
+
+def _plugins(reg: Any) -> list[dict[str, Any]]:
+    """Every registered plugin module with its distribution and the hooks it implements."""
+    pm = reg.pluginmanager
+    from planharness import __version__
+
+    rows = []
+    for name, plugin in sorted(pm.list_name_plugin(), key=lambda item: item[0]):
+        dist, version = pm.distributions.get(name, ("planharness", __version__))
+        hooks = sorted(h.name for h in pm.get_hookcallers(plugin) or [])
+        rows.append({"name": name, "distribution": dist, "version": version, "hooks": hooks})
+    return rows
+
+
+def _first_line(doc: str | None) -> str:
+    return (doc or "").strip().splitlines()[0] if (doc or "").strip() else ""
+
+
+# -- plan -----------------------------------------------------------------------------------------
+def cmd_plan(args: argparse.Namespace) -> int:
+    from planharness.config import build_config, parse_assignments
+    from planharness.maps.inflate import inflate
+    from planharness.maps.loaders import load_map
+    from planharness.planning.budget import Budget
+    from planharness.planning.query import PlanningQuery
+    from planharness.planning.solve import solve_global
+    from planharness.plugins import load_registry
+    from planharness.seeds import planner_rng
+
+    reg = load_registry()
+    cls = reg.planner(args.planner, kind="global")
+    config = build_config(cls.Config, parse_assignments(args.set), args.planner, where="--set")
+    try:
+        budget = Budget(max_iterations=args.max_iterations, max_evaluations=args.max_evaluations,
+                        max_time_s=args.max_time)
+    except ValueError as exc:
+        raise ConfigError(f"budget: {exc}") from None
+    if args.radius < 0:
+        raise ConfigError(f"--radius {args.radius}: must be >= 0 metres")
+    if args.plot is not None and args.plot.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise ConfigError(f"--plot {args.plot}: write a .png, .svg or .pdf file")
+    grid = load_map(args.map, [e.item for e in reg.map_loaders], unknown=args.unknown)
+    if args.radius > 0:
+        grid = inflate(grid, args.radius)
+    query = PlanningQuery(grid=grid, start=np.array(args.start), goal=np.array(args.goal),
+                          robot_radius=args.radius)
+    query.validate()
+    outcome = solve_global(cls(config), query, budget, planner_rng(args.seed, args.planner),
+                           prune=not args.no_prune, planner_id=args.planner)
+    if args.plot is not None:
+        _write_plan_plot(args.plot, grid, query, outcome)
+    data = outcome.as_dict()
+    data.update({"map": args.map, "seed": args.seed, "start": list(args.start),
+                 "goal": list(args.goal), "params": _config_dict(config)})
+    if args.json:
+        print(json.dumps(data))
+    else:
+        _print_plan(data)
+    return 0 if not outcome.status.failed else 1
+
+
+def _config_dict(config: Any) -> dict[str, Any]:
+    import dataclasses
+
+    return {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
+
+
+def _write_plan_plot(path: Path, grid: Any, query: Any, outcome: Any) -> None:
+    from planharness.report.mapplot import plan_figure
+
+    paths = [(f"{outcome.planner} raw ({outcome.raw_length:.3f} m)", outcome.raw_path)]
+    if outcome.path is not outcome.raw_path:
+        paths.append((f"{outcome.planner} pruned ({outcome.length:.3f} m)", outcome.path))
+    title = (f"{grid.name}: {outcome.planner}, {outcome.status.value}, "
+             f"{'feasible' if outcome.feasible else 'NOT feasible'}")
+    fig = plan_figure(grid, query.start, query.goal, paths, title=title)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fig.savefig(path, dpi=120)
+    except OSError as exc:
+        raise ConfigError(f"--plot {path}: cannot write ({exc.strerror})") from None
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+
+
+def _print_plan(data: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{data['planner']} on {data['map']}", title_justify="left")
+    table.add_column("field")
+    table.add_column("value")
+    for key in ("status", "feasible", "length", "raw_length", "turns", "raw_turns",
+                "evaluations", "iterations", "wall_s"):
+        value = data[key]
+        table.add_row(key, f"{value:.6g}" if isinstance(value, float) else str(value))
+    table.add_row("postprocess", f"{data['postprocess']['segment_tests']} segment tests, "
+                                 f"{data['postprocess']['wall_s'] * 1e3:.2f} ms")
+    if data["message"]:
+        table.add_row("message", data["message"])
+    Console().print(table)
+
+
+# -- readings -------------------------------------------------------------------------------------
+def cmd_readings(args: argparse.Namespace) -> int:
+    from planharness.plugins import load_registry
+    from planharness.readings import collect_readings
+
+    readings = collect_readings(load_registry())
+    if args.json:
+        print(json.dumps([{"owner": r.owner, "name": r.name, "default": r.value, "note": r.note}
+                          for r in readings], indent=2))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title="SPEC Readings", title_justify="left", show_lines=True)
+    for col in ("owner", "name", "default", "note"):
+        table.add_column(col, overflow="fold")
+    for r in readings:
+        table.add_row(r.owner, r.name, r.value, r.note)
+    Console().print(table)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,73 @@
+"""Path metrics: length (Eq. 13), turns (Table 1), heading change, clearance."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from planharness._typing import Path
+from planharness.maps.clearance import clearance
+from planharness.maps.grid import OccupancyGrid
+from planharness.metrics.base import Metric
+from planharness.planning.global_planner import path_length
+
+#: Angles below this (radians) count as straight: float noise on collinear nodes is not a turn.
+TURN_TOLERANCE_RAD = 1e-6
+
+
+def _directions(path: Path) -> np.ndarray:
+    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    d = np.diff(path, axis=0)
+    return d[np.linalg.norm(d, axis=1) > 0]
+
+
+def _turn_angles(path: Path) -> np.ndarray:
+    d = _directions(path)
+    if len(d) < 2:
+        return np.zeros(0)
+    cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+    dot = (d[:-1] * d[1:]).sum(axis=1)
+    return np.abs(np.arctan2(cross, dot))
+
+
+def turn_count(path: Path) -> int:
+    """Interior nodes where the heading changes (SPEC §4: Table 1's "turn count").
+
+    Zero-length segments are ignored; a bend smaller than :data:`TURN_TOLERANCE_RAD` is not a turn.
+    """
+    return int((_turn_angles(path) > TURN_TOLERANCE_RAD).sum())
+
+
+def heading_change(path: Path) -> float:
+    """Total absolute heading change along the path, radians."""
+    return float(_turn_angles(path).sum())
+
+
+def min_clearance(grid: OccupancyGrid, path: Path, step: float | None = None) -> float:
+    """Smallest distance in metres from the path to an obstacle.
+
+    Sampled every ``step`` metres (default a tenth of a cell) with the exact point clearance, so
+    the result is within ``step / 2`` of the true minimum.
+    """
+    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(path) == 0:
+        return float("nan")
+    step = grid.resolution / 10 if step is None else step
+    seg = np.diff(path, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    counts = np.maximum(np.ceil(lengths / step).astype(int), 1)
+    t = np.concatenate([np.arange(c) / c for c in counts]) if len(counts) else np.zeros(0)
+    owner = np.repeat(np.arange(len(seg)), counts)
+    points = np.vstack([path[owner] + t[:, None] * seg[owner], path[-1:]])
+    return float(clearance(grid, points).min())
+
+
+PATH_METRICS = (
+    Metric("length", "m", "lower", lambda grid, path: path_length(path),
+           "Sum of segment lengths (SPEC §4, Eq. 13)"),
+    Metric("turns", "count", "lower", lambda grid, path: turn_count(path),
+           "Interior nodes where the heading changes (SPEC §4, Table 1)"),
+    Metric("heading_change", "rad", "lower", lambda grid, path: heading_change(path),
+           "Total absolute heading change"),
+    Metric("min_clearance", "m", "higher", min_clearance,
+           "Smallest distance from the path to an obstacle (sampled every 0.1 cell)"),
+)

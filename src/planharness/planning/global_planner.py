@@ -1,0 +1,116 @@
+"""The global planner contract and its result.
+
+A global planner is a class with three class attributes and one method::
+
+    class MyPlanner:
+        id = "my-planner"                    # registry id, lower-case kebab
+        specs = PlannerSpecs(kind="global")  # capabilities
+        Config = MyConfig                    # frozen dataclass; defaults = the original algorithm's
+
+        def __init__(self, config: MyConfig) -> None: ...   # stores the config, nothing else
+        def plan(self, query, budget, rng) -> PlanResult: ...
+
+The harness builds a fresh planner per run, so ``plan`` may keep state on ``self``. It then checks
+the returned path with the exact rule and applies the same post-processing to every planner
+(:mod:`planharness.planning.solve`); a planner never prunes its own path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol
+
+import numpy as np
+
+from planharness._typing import FloatArray, Path
+from planharness.planning.budget import Budget
+from planharness.planning.query import PlanningQuery
+from planharness.planning.specs import PlannerSpecs
+from planharness.planning.status import PlanStatus
+
+
+@dataclass(frozen=True, slots=True)
+class ConvergenceHistory:
+    """Per-iteration progress of a planner (OMPL's ``best cost`` / ``iterations`` properties).
+
+    Attributes
+    ----------
+    iteration : (t,) int
+    evaluations : (t,) int
+        Objective evaluations used so far.
+    best_cost : (t,) float
+        Best cost found so far (``inf`` until a candidate is scored).
+    best_feasible_length : (t,) float
+        Length of the best path known to be collision-free so far (``nan`` while none).
+    """
+
+    iteration: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    evaluations: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    best_cost: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    best_feasible_length: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def __len__(self) -> int:
+        return len(self.iteration)
+
+    @classmethod
+    def from_rows(cls, rows: list[tuple[int, int, float, float]]) -> ConvergenceHistory:
+        if not rows:
+            return cls()
+        arr = np.asarray(rows, dtype=float)
+        return cls(iteration=arr[:, 0].astype(np.int64), evaluations=arr[:, 1].astype(np.int64),
+                   best_cost=arr[:, 2], best_feasible_length=arr[:, 3])
+
+
+@dataclass(frozen=True, slots=True)
+class PlanResult:
+    """What a global planner returns.
+
+    Attributes
+    ----------
+    status : PlanStatus
+    path : (k, 2) float
+        Nodes in metres, start first and goal last; empty ``(0, 2)`` when there is none.
+    n_evaluations, n_iterations : int
+        Work done, for budget checks and reports.
+    history : ConvergenceHistory
+    message : str
+        Why a run failed, or anything the planner wants a reader to know.
+    extra : mapping of str to float
+        Planner-specific figures (e.g. RRT* graph size), stored with the run.
+    """
+
+    status: PlanStatus
+    path: Path = field(default_factory=lambda: np.zeros((0, 2)))
+    n_evaluations: int = 0
+    n_iterations: int = 0
+    history: ConvergenceHistory = field(default_factory=ConvergenceHistory)
+    message: str = ""
+    extra: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        path = np.array(self.path, dtype=float, copy=True).reshape(-1, 2)
+        path.setflags(write=False)
+        object.__setattr__(self, "path", path)
+
+
+class GlobalPlanner(Protocol):
+    """The contract every global planner satisfies (no inheritance needed)."""
+
+    id: ClassVar[str]
+    specs: ClassVar[PlannerSpecs]
+    Config: ClassVar[type[Any]]
+
+    def __init__(self, config: Any) -> None: ...
+
+    def plan(self, query: PlanningQuery, budget: Budget, rng: np.random.Generator) -> PlanResult:
+        """Plan a path for ``query`` within ``budget``, drawing all randomness from ``rng``."""
+        ...
+
+
+def path_length(path: FloatArray) -> float:
+    """Sum of Euclidean segment lengths of one path ``(k, 2)`` (SPEC §4, Eq. (13))."""
+    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(path) < 2:
+        return 0.0
+    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())

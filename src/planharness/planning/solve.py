@@ -1,0 +1,138 @@
+"""The harness's side of a global plan: run the planner safely, check it, post-process it.
+
+Every global planner, built-in or third-party, goes through :func:`solve_global`, so all are
+judged by the same exact rule and post-processed the same way (SPEC §4). A planner that raises
+becomes a ``CRASH`` result with the reason; a path that does not start at the start, end at the
+goal, or that is reported feasible but breaks the exact rule becomes ``INVALID_PATH``.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from planharness._typing import Path
+from planharness.maps.collision import path_free
+from planharness.metrics.path import turn_count
+from planharness.planning.budget import Budget
+from planharness.planning.global_planner import PlanResult, path_length
+from planharness.planning.prune import prune_redundant_nodes
+from planharness.planning.query import PlanningQuery
+from planharness.planning.status import PlanStatus
+
+#: Endpoint tolerance in metres: a path must start and end within this of the query's points.
+ENDPOINT_TOLERANCE_M = 1e-6
+
+
+@dataclass(frozen=True, slots=True)
+class GlobalOutcome:
+    """A checked, post-processed global plan: what reports and the CLI show.
+
+    ``raw_*`` are the planner's own path; the unprefixed fields are after post-processing.
+    ``feasible`` is the exact rule's verdict on the final path (never the planner's claim).
+    """
+
+    planner: str
+    status: PlanStatus
+    feasible: bool
+    path: Path
+    raw_path: Path
+    length: float
+    raw_length: float
+    turns: int
+    raw_turns: int
+    n_evaluations: int
+    n_iterations: int
+    wall_s: float
+    postprocess_s: float
+    postprocess_segment_tests: int
+    message: str = ""
+    result: PlanResult | None = field(default=None, repr=False)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The JSON form printed by ``harness plan --json``."""
+        return {
+            "planner": self.planner,
+            "status": self.status.value,
+            "feasible": self.feasible,
+            "length": _finite_or_none(self.length),
+            "raw_length": _finite_or_none(self.raw_length),
+            "turns": self.turns,
+            "raw_turns": self.raw_turns,
+            "path": self.path.tolist(),
+            "raw_path": self.raw_path.tolist(),
+            "evaluations": self.n_evaluations,
+            "iterations": self.n_iterations,
+            "wall_s": self.wall_s,
+            "postprocess": {"wall_s": self.postprocess_s,
+                            "segment_tests": self.postprocess_segment_tests},
+            "message": self.message,
+            "extra": dict(self.result.extra) if self.result is not None else {},
+        }
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if np.isfinite(x) else None
+
+
+def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.random.Generator,
+                 *, prune: bool = True, planner_id: str | None = None) -> GlobalOutcome:
+    """Run ``planner.plan`` and apply the harness's checks and post-processing.
+
+    Parameters
+    ----------
+    planner : GlobalPlanner
+        A fresh planner instance.
+    query, budget, rng
+        Passed to ``planner.plan``; ``rng`` is the planner's own stream.
+    prune : bool
+        Apply redundant-node elimination (SPEC §4) to feasible paths.
+    planner_id : str, optional
+        Name for the outcome (default: the class's ``id``).
+    """
+    name = planner_id or str(getattr(planner, "id", type(planner).__name__))
+    t0 = time.perf_counter()
+    try:
+        result = planner.plan(query, budget, rng)
+    except Exception as exc:  # a faulty planner is a failed run, never a crashed harness
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
+        result = PlanResult(PlanStatus.CRASH, message=f"{type(exc).__name__}: {exc}{where}")
+    wall = time.perf_counter() - t0
+    if not isinstance(result, PlanResult):
+        result = PlanResult(PlanStatus.INVALID_PATH,
+                            message=f"plan() returned {type(result).__name__}, not a PlanResult")
+    raw = np.asarray(result.path, dtype=float).reshape(-1, 2)
+    status, message = result.status, result.message
+    feasible_raw = False
+    if len(raw):
+        ends_ok = (np.linalg.norm(raw[0] - query.start) <= ENDPOINT_TOLERANCE_M
+                   and np.linalg.norm(raw[-1] - query.goal) <= ENDPOINT_TOLERANCE_M)
+        feasible_raw = ends_ok and path_free(query.grid, raw)
+        if status is PlanStatus.EXACT_SOLUTION and not ends_ok:
+            status = PlanStatus.INVALID_PATH
+            message = (f"path runs {raw[0].tolist()} -> {raw[-1].tolist()}, not start "
+                       f"{query.start.tolist()} -> goal {query.goal.tolist()}")
+        elif status is PlanStatus.EXACT_SOLUTION and not feasible_raw:
+            status = PlanStatus.INVALID_PATH
+            message = "path reported as a solution breaks the exact collision rule"
+    elif status is PlanStatus.EXACT_SOLUTION:
+        status, message = PlanStatus.INVALID_PATH, "a solution with an empty path"
+    t1 = time.perf_counter()
+    final, tests = raw, 0
+    if prune and feasible_raw:
+        final, tests = prune_redundant_nodes(query.grid, raw)
+    post = time.perf_counter() - t1
+    feasible = feasible_raw and (final is raw or path_free(query.grid, final))
+    return GlobalOutcome(
+        planner=name, status=status, feasible=bool(feasible), path=final, raw_path=raw,
+        length=path_length(final) if len(final) else float("nan"),
+        raw_length=path_length(raw) if len(raw) else float("nan"),
+        turns=turn_count(final), raw_turns=turn_count(raw),
+        n_evaluations=int(result.n_evaluations), n_iterations=int(result.n_iterations),
+        wall_s=wall, postprocess_s=post, postprocess_segment_tests=tests, message=message,
+        result=result)

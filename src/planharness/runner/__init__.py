@@ -1,0 +1,1 @@
+"""Running plans: executors (and, with the suites issue, the suite runner)."""

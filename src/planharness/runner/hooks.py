@@ -1,0 +1,11 @@
+"""Core registers its executors through the plugin hook."""
+
+from __future__ import annotations
+
+from planharness import hookimpl
+from planharness.runner.executors import PROCESS, ExecutorFactory
+
+
+@hookimpl
+def planharness_register_executors() -> list[ExecutorFactory]:
+    return [PROCESS]
