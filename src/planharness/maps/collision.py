@@ -14,8 +14,9 @@ outside the map is not free. Endpoints may touch obstacles (they are points, jud
 How it is computed, without sorting: every open stretch of a segment lies in one cell and ends at a
 crossing of a grid line (or at an endpoint). So the cells a segment enters are exactly the cells on
 both sides of each crossing, the cells before and after each vertex it passes diagonally, and, for a
-segment that crosses no line, the cell holding its midpoint. Segments are processed in chunks sorted
-by crossing count so that padding stays small.
+segment that crosses no line, the cell holding its midpoint. All crossings of a batch are laid out in
+one flat array (no padding to the longest segment), and the rare vertex crossings get their extra
+work on their own subset.
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ import numpy as np
 from planharness._typing import BoolArray, FloatArray, IntArray
 from planharness.maps.grid import OccupancyGrid, snap_to_lines
 
-#: Upper bound on ``n_segments * crossings`` per chunk, to bound temporary memory (~50 MB).
-CHUNK_ELEMENTS = 400_000
+#: Crossings handled per chunk, to bound temporary memory (about 100 bytes each).
+CHUNK_CROSSINGS = 1_000_000
 
 
 def segments_free(grid: OccupancyGrid, a: FloatArray, b: FloatArray) -> BoolArray:
@@ -91,76 +92,70 @@ def segments_free_uv(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
     inside = (lo[:, 0] >= 0) & (lo[:, 1] >= 0) & (hi[:, 0] <= width) & (hi[:, 1] <= height)
     # Crossings of grid lines strictly inside each segment, per axis.
     n_cross = np.maximum(np.ceil(hi) - np.floor(lo) - 1, 0).astype(np.intp)
-    n_cross[~inside] = 0
     free = inside.copy()
     todo = np.flatnonzero(inside)
-    totals = n_cross[todo].sum(axis=1)
-    order = todo[np.argsort(totals, kind="stable")]
-    totals = np.sort(totals)
-    start = 0
-    while start < len(order):
-        # Sorted ascending, so a chunk's widest segment is its last one.
-        stop = min(len(order), start + max(1, CHUNK_ELEMENTS // (int(totals[start]) + 2)))
-        while stop - start > 1 and (stop - start) * (int(totals[stop - 1]) + 2) > CHUNK_ELEMENTS:
-            stop = start + (stop - start) // 2
-        idx = order[start:stop]
-        free[idx] = _chunk_free(pad, a[idx], b[idx], lo[idx], hi[idx], n_cross[idx])
-        start = stop
+    if len(todo) == 0:
+        return free
+    # Split into chunks of bounded total crossings (a segment is never split).
+    ends = np.cumsum(n_cross[todo].sum(axis=1) + 1)
+    bounds = np.searchsorted(ends, np.arange(CHUNK_CROSSINGS, ends[-1], CHUNK_CROSSINGS))
+    for idx in np.split(todo, np.unique(bounds[bounds > 0])):
+        if len(idx):
+            free[idx] = _chunk_free(pad, a[idx], b[idx], lo[idx], hi[idx], n_cross[idx])
     return free
 
 
 def _chunk_free(pad: BoolArray, a: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray,
                 n_cross: IntArray) -> BoolArray:
+    n = len(a)
     d = b - a
     sign = np.sign(d)
-    free = np.ones(len(a), dtype=bool)
-    zero = (d[:, 0] == 0) & (d[:, 1] == 0)
-    on_line = np.zeros(len(a), dtype=bool)  # runs along a grid line (axis-aligned, integer coord)
+    diagonal = (sign[:, 0] != 0) & (sign[:, 1] != 0)
+    bad = np.zeros(n, dtype=bool)
+    on_line = np.zeros(n, dtype=bool)  # runs along a grid line (axis-aligned, integer coordinate)
     for axis in (0, 1):
         other = 1 - axis
-        k_first = np.floor(lo[:, axis]) + 1
-        m = int(n_cross[:, axis].max(initial=0))
-        if m > 0:
-            k = k_first[:, None] + np.arange(m)  # (n, m) integer line coordinates crossed
-            valid = np.arange(m) < n_cross[:, axis, None]
-            step = np.where(d[:, axis] == 0, 1.0, d[:, axis])  # rows with crossings have d != 0
-            t = (k - a[:, axis, None]) / step[:, None]
-            w = snap_to_lines(a[:, other, None] + t * d[:, other, None])  # other coordinate
-            w = np.where(valid, w, 0.5)  # padding: an interior value, ignored below
-            vertex = w == np.round(w)
-            kk = np.where(valid, k, 1).astype(np.intp)  # padding: a safe index, masked below
-            ww = np.floor(w).astype(np.intp)
+        seg, offset = _flat_ranges(n_cross[:, axis])
+        if len(seg):
+            k = np.floor(lo[seg, axis]) + 1 + offset  # integer line coordinate crossed
+            t = (k - a[seg, axis]) / d[seg, axis]  # d != 0 on segments that cross
+            w = snap_to_lines(a[seg, other] + t * d[seg, other])  # the other coordinate there
+            kk = k.astype(np.intp)
+            w_int = np.round(w)
+            vertex = w == w_int
             # Non-vertex crossing: the cells on both sides of the line are entered.
-            side = valid & ~vertex
-            c_lo = _cell(pad, axis, kk - 1, ww)
-            c_hi = _cell(pad, axis, kk, ww)
-            free &= ~(side & (c_lo | c_hi)).any(axis=1)
-            # Vertex crossing: rule 3 (pinch), and a diagonal pass enters the cells before/after it.
-            wv = np.round(w).astype(np.intp)
-            sw = _cell(pad, axis, kk - 1, wv - 1)
-            se = _cell(pad, axis, kk, wv - 1)
-            nw = _cell(pad, axis, kk - 1, wv)
-            ne = _cell(pad, axis, kk, wv)
-            pinch = (sw & ne & ~se & ~nw) | (se & nw & ~sw & ~ne)
-            at_vertex = valid & vertex
-            diagonal = (sign[:, 0] != 0) & (sign[:, 1] != 0)
-            s_ax = (sign[:, axis] > 0)[:, None]
-            s_ot = (sign[:, other] > 0)[:, None]
-            ahead = _cell(pad, axis, np.where(s_ax, kk, kk - 1), np.where(s_ot, wv, wv - 1))
-            behind = _cell(pad, axis, np.where(s_ax, kk - 1, kk), np.where(s_ot, wv - 1, wv))
-            hit = pinch | (diagonal[:, None] & (ahead | behind))
-            free &= ~(at_vertex & hit).any(axis=1)
+            nv = ~vertex
+            k_nv, w_nv = kk[nv], np.floor(w[nv]).astype(np.intp)
+            hit = _cell(pad, axis, k_nv - 1, w_nv) | _cell(pad, axis, k_nv, w_nv)
+            bad[seg[nv][hit]] = True
+            if vertex.any():
+                # Rule 3 (pinch), and a diagonal pass enters the cells before and after it.
+                sv, kv, wv = seg[vertex], kk[vertex], w_int[vertex].astype(np.intp)
+                sw = _cell(pad, axis, kv - 1, wv - 1)
+                se = _cell(pad, axis, kv, wv - 1)
+                nw = _cell(pad, axis, kv - 1, wv)
+                ne = _cell(pad, axis, kv, wv)
+                pinch = (sw & ne & ~se & ~nw) | (se & nw & ~sw & ~ne)
+                up_ax = sign[sv, axis] > 0
+                up_ot = sign[sv, other] > 0
+                # Moving +axis and +other enters NE from SW; flip per sign.
+                ahead = np.where(up_ax, np.where(up_ot, ne, se), np.where(up_ot, nw, sw))
+                behind = np.where(up_ax, np.where(up_ot, sw, nw), np.where(up_ot, se, ne))
+                bad[sv[pinch | (diagonal[sv] & (ahead | behind))]] = True
         # Rule 2: a segment lying on a line of constant `other` coordinate runs along edges.
         along = (d[:, other] == 0) & (a[:, other] == np.round(a[:, other])) & (d[:, axis] != 0)
         on_line |= along
         if along.any():
-            e_first = np.floor(lo[along, axis]).astype(np.intp)
-            e_count = (np.ceil(hi[along, axis]) - np.floor(lo[along, axis])).astype(np.intp)
-            e_valid = np.arange(int(e_count.max())) < e_count[:, None]
-            e = np.where(e_valid, e_first[:, None] + np.arange(int(e_count.max())), 0)
-            line = np.round(a[along, other]).astype(np.intp)[:, None]
+            rows = np.flatnonzero(along)
+            first = np.floor(lo[rows, axis]).astype(np.intp)
+            count = (np.ceil(hi[rows, axis]) - np.floor(lo[rows, axis])).astype(np.intp)
+            which, off = _flat_ranges(count)
+            e = first[which] + off
+            line = np.round(a[rows[which], other]).astype(np.intp)
             both = _cell(pad, axis, e, line - 1) & _cell(pad, axis, e, line)
-            free[along] &= ~(e_valid & both).any(axis=1)
+            bad[rows[which][both]] = True
+    free = ~bad
+    zero = (d[:, 0] == 0) & (d[:, 1] == 0)
     # A segment that crosses no line and does not lie on one sits inside the cell of its midpoint.
     lone = ~zero & ~on_line & (n_cross.sum(axis=1) == 0)
     if lone.any():
@@ -170,6 +165,13 @@ def _chunk_free(pad: BoolArray, a: FloatArray, b: FloatArray, lo: FloatArray, hi
     if zero.any():
         free[zero] &= _point_touches_free(pad, a[zero])
     return free
+
+
+def _flat_ranges(counts: IntArray) -> tuple[IntArray, IntArray]:
+    """For counts ``[2, 0, 3]``: owners ``[0, 0, 2, 2, 2]`` and offsets ``[0, 1, 0, 1, 2]``."""
+    owner = np.repeat(np.arange(len(counts)), counts)
+    starts = np.cumsum(counts) - counts
+    return owner, np.arange(len(owner)) - starts[owner]
 
 
 def _cell(pad: BoolArray, axis: int, along: IntArray, other: IntArray) -> BoolArray:

@@ -121,7 +121,8 @@ def test_free_segment_has_no_point_strictly_inside_an_occupied_cell(
         pts = p + t[:, None] * (q - p)
         cell = np.floor(pts).astype(int)
         strictly = (pts > cell + 1e-9).all(axis=1) & (pts < cell + 1 - 1e-9).all(axis=1)
-        assert ((pts >= 0) & (pts <= [occ.shape[1], occ.shape[0]])).all()  # never off the map
+        # Never off the map (up to the documented snap tolerance of 1e-9 cells).
+        assert ((pts >= -1e-9) & (pts <= np.array([occ.shape[1], occ.shape[0]]) + 1e-9)).all()
         hit = strictly & occ[cell[:, 1].clip(0, occ.shape[0] - 1), cell[:, 0].clip(0, occ.shape[1] - 1)]
         assert not hit.any()
 

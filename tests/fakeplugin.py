@@ -1,0 +1,56 @@
+"""Write a real, importable third-party plugin distribution (a ``.dist-info`` on a path).
+
+``importlib.metadata`` finds it exactly as it finds a pip-installed package, in this process (on
+``sys.path``) or in a subprocess (on ``PYTHONPATH``): no mock of the entry-point machinery.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+PLANNER_MODULE = '''
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from planharness import hookimpl
+from planharness.planning import PlannerSpecs, PlanResult, PlanStatus
+
+
+@dataclass(frozen=True, slots=True)
+class StraightConfig:
+    detour: float = field(default=0.0, metadata={"doc": "sideways offset of a middle node"})
+
+
+class Straight:
+    """Third-party test planner: start, an optional offset middle node, goal."""
+
+    id: ClassVar[str] = "{planner_id}"
+    specs: ClassVar[PlannerSpecs] = PlannerSpecs(kind="global", stochastic=False)
+    Config: ClassVar[type] = StraightConfig
+
+    def __init__(self, config):
+        self.config = config
+
+    def plan(self, query, budget, rng):
+        mid = (query.start + query.goal) / 2 + self.config.detour
+        return PlanResult(PlanStatus.EXACT_SOLUTION, path=np.stack([query.start, mid, query.goal]),
+                          n_evaluations=1, n_iterations=1)
+
+
+@hookimpl
+def planharness_register_planners():
+    return [Straight]
+'''
+
+
+def write_plugin(root: Path, dist: str, module: str, planner_id: str, version: str = "0.1") -> Path:
+    """Create ``root/<module>.py`` and ``root/<dist>-<version>.dist-info``; return ``root``."""
+    root.mkdir(parents=True, exist_ok=True)
+    (root / f"{module}.py").write_text(PLANNER_MODULE.replace("{planner_id}", planner_id))
+    info = root / f"{dist.replace('-', '_')}-{version}.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: {version}\n")
+    (info / "entry_points.txt").write_text(f"[planharness]\n{module} = {module}\n")
+    return root
