@@ -52,7 +52,7 @@ def test_astar_room_32x32_longest_problem(benchmark: Any) -> None:
 def test_exact_query_20x20_graph_cached(benchmark: Any, dense: OccupancyGrid) -> None:
     start, goal = np.array([0.5, 0.5]), np.array([19.5, 19.5])
     shortest_path(dense, start, goal)  # build and cache the corner graph
-    path, length, _ = benchmark(shortest_path, dense, start, goal)
+    _, length, _ = benchmark(shortest_path, dense, start, goal)
     benchmark.extra_info["length_m"] = length
 
 

@@ -59,7 +59,7 @@ def test_a_broken_entry_point_is_one_clear_error(tmp_path: Path,
     root = write_plugin(tmp_path / "site", "planharness-broken", "broken_hooks", "b")
     (root / "broken_hooks.py").write_text("raise ImportError('missing dependency foo')\n")
     monkeypatch.syspath_prepend(str(root))
-    with pytest.raises(PluginError, match="broken_hooks.*cannot be imported.*missing dependency"):
+    with pytest.raises(PluginError, match=r"broken_hooks.*cannot be imported.*missing dependency"):
         make_plugin_manager()
 
 

@@ -47,7 +47,7 @@ def clearance(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
     result = np.hypot(gap[..., 0], gap[..., 1]).min(axis=1) * grid.resolution
     outside = ~grid.in_bounds(points).reshape(-1)
     result[outside] = 0.0
-    return result  # type: ignore[no-any-return]
+    return np.asarray(result, dtype=float)
 
 
 def disc_clearance(grid: OccupancyGrid, centers: FloatArray, radius: float | FloatArray) -> FloatArray:
@@ -86,4 +86,4 @@ def _occupied_tree(grid: OccupancyGrid) -> tuple[cKDTree, FloatArray]:
         centers = np.stack([cols - 0.5, rows - 0.5], axis=1).astype(float)
         cached = (cKDTree(centers), centers)
         grid._cache["occupied_tree"] = cached
-    return cached  # type: ignore[no-any-return]
+    return cached

@@ -67,7 +67,7 @@ def paths_free(grid: OccupancyGrid, paths: FloatArray) -> BoolArray:
     n, k = paths.shape[:2]
     nodes_ok = grid.point_free(paths.reshape(-1, 2)).reshape(n, k).all(axis=1)
     seg_ok = segments_free(grid, paths[:, :-1].reshape(-1, 2), paths[:, 1:].reshape(-1, 2))
-    return nodes_ok & seg_ok.reshape(n, k - 1).all(axis=1)
+    return np.asarray(nodes_ok & seg_ok.reshape(n, k - 1).all(axis=1), dtype=bool)
 
 
 def segments_free_uv(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
@@ -95,14 +95,14 @@ def segments_free_uv(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
     free = inside.copy()
     todo = np.flatnonzero(inside)
     if len(todo) == 0:
-        return free
+        return np.asarray(free, dtype=bool)
     # Split into chunks of bounded total crossings (a segment is never split).
     ends = np.cumsum(n_cross[todo].sum(axis=1) + 1)
     bounds = np.searchsorted(ends, np.arange(CHUNK_CROSSINGS, ends[-1], CHUNK_CROSSINGS))
     for idx in np.split(todo, np.unique(bounds[bounds > 0])):
         if len(idx):
             free[idx] = _chunk_free(pad, a[idx], b[idx], lo[idx], hi[idx], n_cross[idx])
-    return free
+    return np.asarray(free, dtype=bool)
 
 
 def _chunk_free(pad: BoolArray, a: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray,
@@ -177,8 +177,8 @@ def _flat_ranges(counts: IntArray) -> tuple[IntArray, IntArray]:
 def _cell(pad: BoolArray, axis: int, along: IntArray, other: IntArray) -> BoolArray:
     """Occupancy of cells given by an index along ``axis`` (0: column, 1: row) and the other."""
     if axis == 0:
-        return pad[other + 1, along + 1]  # type: ignore[no-any-return]
-    return pad[along + 1, other + 1]  # type: ignore[no-any-return]
+        return np.asarray(pad[other + 1, along + 1])
+    return np.asarray(pad[along + 1, other + 1])
 
 
 def _point_touches_free(pad: BoolArray, p: FloatArray) -> BoolArray:

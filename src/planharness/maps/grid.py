@@ -136,7 +136,7 @@ class OccupancyGrid:
             pad = np.pad(self.occ, 1, constant_values=True)
             pad.setflags(write=False)
             self._cache["padded"] = pad
-        return pad  # type: ignore[no-any-return]
+        return pad
 
     def point_free(self, points: FloatArray) -> BoolArray:
         """``(n,)``: whether each point touches at least one free cell (it is not inside an obstacle).

@@ -17,7 +17,7 @@ TURN_TOLERANCE_RAD = 1e-6
 def _directions(path: Path) -> np.ndarray:
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     d = np.diff(path, axis=0)
-    return d[np.linalg.norm(d, axis=1) > 0]
+    return np.asarray(d[np.linalg.norm(d, axis=1) > 0], dtype=float)
 
 
 def _turn_angles(path: Path) -> np.ndarray:
@@ -26,7 +26,7 @@ def _turn_angles(path: Path) -> np.ndarray:
         return np.zeros(0)
     cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
     dot = (d[:-1] * d[1:]).sum(axis=1)
-    return np.abs(np.arctan2(cross, dot))
+    return np.asarray(np.abs(np.arctan2(cross, dot)), dtype=float)
 
 
 def turn_count(path: Path) -> int:

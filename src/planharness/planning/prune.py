@@ -53,4 +53,5 @@ def drop_repeated_nodes(path: Path) -> Path:
     if len(path) < 2:
         return path
     step = np.any(np.diff(path, axis=0) != 0, axis=1)
-    return path[np.concatenate([[True], step])]
+    kept: Path = path[np.concatenate([[True], step])]
+    return kept

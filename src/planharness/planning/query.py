@@ -67,7 +67,7 @@ class PlanningQuery:
             labels, _ = ndimage.label(~self.grid.occ)  # default structure: 4-connectivity
             self.grid._cache["free_labels"] = labels
         points = np.stack([self.start, self.goal])
-        rows, cols = self.grid.cell_of(points)
+        rows, _ = self.grid.cell_of(points)
         if (rows < 0).any():
             return False
         # A point on a cell boundary may touch several free cells; any shared label will do.

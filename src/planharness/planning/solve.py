@@ -110,8 +110,8 @@ def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.ran
     status, message = result.status, result.message
     feasible_raw = False
     if len(raw):
-        ends_ok = (np.linalg.norm(raw[0] - query.start) <= ENDPOINT_TOLERANCE_M
-                   and np.linalg.norm(raw[-1] - query.goal) <= ENDPOINT_TOLERANCE_M)
+        ends_ok = bool(np.linalg.norm(raw[0] - query.start) <= ENDPOINT_TOLERANCE_M
+                       and np.linalg.norm(raw[-1] - query.goal) <= ENDPOINT_TOLERANCE_M)
         feasible_raw = ends_ok and path_free(query.grid, raw)
         if status is PlanStatus.EXACT_SOLUTION and not ends_ok:
             status = PlanStatus.INVALID_PATH
@@ -127,7 +127,7 @@ def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.ran
     if prune and feasible_raw:
         final, tests = prune_redundant_nodes(query.grid, raw)
     post = time.perf_counter() - t1
-    feasible = feasible_raw and (final is raw or path_free(query.grid, final))
+    feasible = bool(feasible_raw) and (final is raw or path_free(query.grid, final))
     return GlobalOutcome(
         planner=name, status=status, feasible=bool(feasible), path=final, raw_path=raw,
         length=path_length(final) if len(final) else float("nan"),

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 
-class PlanStatus(str, Enum):
+class PlanStatus(StrEnum):
     """How a planning run ended. Stored by value (lower-case strings) in results."""
 
     #: A path from start to goal that the planner believes feasible.

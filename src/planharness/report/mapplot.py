@@ -9,12 +9,12 @@ import matplotlib
 
 matplotlib.use("Agg")  # headless: figures are written to files, never shown
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
 
-from planharness._typing import Path  # noqa: E402
-from planharness.maps.grid import OccupancyGrid  # noqa: E402
+from planharness._typing import Path
+from planharness.maps.grid import OccupancyGrid
 
 
 def draw_grid(ax: Any, grid: OccupancyGrid) -> None:

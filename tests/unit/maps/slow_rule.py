@@ -7,6 +7,7 @@ vertex strictly inside the segment is checked for a pinch. No tolerance anywhere
 
 from __future__ import annotations
 
+import itertools
 import math
 from fractions import Fraction
 
@@ -42,7 +43,7 @@ def segment_free_slow(occ: np.ndarray, a: tuple[float, float], b: tuple[float, f
             if 0 < t < 1:
                 ts.add(t)
     order = sorted(ts)
-    for t0, t1 in zip(order[:-1], order[1:], strict=True):
+    for t0, t1 in itertools.pairwise(order):
         tm = (t0 + t1) / 2
         um, vm = u0 + tm * du, v0 + tm * dv
         if um.denominator == 1 and dv == 0 and du != 0:

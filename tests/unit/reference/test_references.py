@@ -7,7 +7,7 @@
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -22,7 +22,7 @@ from planharness.reference import AStar, AStarConfig, Exact, astar_cells, shorte
 MOVINGAI = [n for n in builtin_map_names() if n.startswith("movingai/")]
 
 
-@lru_cache(maxsize=None)
+@cache
 def grid(name: str) -> OccupancyGrid:
     return load_map(name)
 

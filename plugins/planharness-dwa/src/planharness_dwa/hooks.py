@@ -1,7 +1,8 @@
-"""Hook implementations of planharness-dwa, found through its ``planharness`` entry point.
+"""Hooks of planharness-dwa, found through its ``planharness`` entry point.
 
-A skeleton until its issue lands: it registers through the same hook path as any third-party
-plugin, and the planners it will provide (DWA and IDWA local planners (issue 3/5)) are added to the list below.
+A skeleton until its issue lands: it registers through the same hook path as any
+third-party plugin; the planners it will provide are added to the list below:
+DWA and IDWA local planners (issue 3/5).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
-"""Hook implementations of planharness-metaheuristics, found through its ``planharness`` entry point.
+"""Hooks of planharness-metaheuristics, found through its ``planharness`` entry point.
 
-A skeleton until its issue lands: it registers through the same hook path as any third-party
-plugin, and the planners it will provide (DBO, IDBO, SSA and GWO global planners (issue 2/5)) are added to the list below.
+A skeleton until its issue lands: it registers through the same hook path as any
+third-party plugin; the planners it will provide are added to the list below:
+DBO, IDBO, SSA and GWO global planners (issue 2/5).
 """
 
 from __future__ import annotations
