@@ -49,8 +49,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="robot radius in metres: plan on the grid inflated by it")
     p_plan.add_argument("--unknown", choices=("occupied", "free"), default="occupied",
                         help="how unknown cells of ROS maps count (default occupied)")
-    p_plan.add_argument("--no-prune", action="store_true",
-                        help="skip redundant-node elimination (SPEC §4)")
+    p_plan.add_argument("--postprocess", default="prune", metavar="STEPS",
+                        help="comma-separated post-processing steps applied to every global plan: "
+                             "prune (SPEC §4 redundant-node elimination), polish (shortest chain "
+                             "of free chords); 'none' keeps the raw path (default: prune)")
+    p_plan.add_argument("--no-prune", action="store_true", help="same as --postprocess none")
     p_plan.add_argument("--json", action="store_true", help="print one JSON object")
     p_plan.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
                         help="draw the map, the path and its nodes")
@@ -164,18 +167,36 @@ def cmd_plan(args: argparse.Namespace) -> int:
     query = PlanningQuery(grid=grid, start=np.array(args.start), goal=np.array(args.goal),
                           robot_radius=args.radius)
     query.validate()
+    steps = parse_postprocess("none" if args.no_prune else args.postprocess)
+    if budget.unlimited and hasattr(cls, "default_budget"):
+        budget = cls.default_budget
     outcome = solve_global(cls(config), query, budget, planner_rng(args.seed, args.planner),
-                           prune=not args.no_prune, planner_id=args.planner)
+                           postprocess=steps, planner_id=args.planner)
     if args.plot is not None:
         _write_plan_plot(args.plot, grid, query, outcome)
     data = outcome.as_dict()
     data.update({"map": args.map, "seed": args.seed, "start": list(args.start),
-                 "goal": list(args.goal), "params": _config_dict(config)})
+                 "goal": list(args.goal), "params": _config_dict(config),
+                 "budget": budget.as_dict()})
+    data["postprocess"]["steps"] = list(steps)
     if args.json:
         print(json.dumps(data))
     else:
         _print_plan(data)
     return 0 if not outcome.status.failed else 1
+
+
+def parse_postprocess(text: str) -> tuple[str, ...]:
+    from planharness.planning.solve import POSTPROCESS_STEPS
+
+    if text.strip() in ("", "none"):
+        return ()
+    steps = tuple(s.strip() for s in text.split(","))
+    bad = [s for s in steps if s not in POSTPROCESS_STEPS]
+    if bad:
+        raise ConfigError(f"--postprocess {text!r}: unknown step {bad[0]!r}; valid: "
+                          f"{', '.join(POSTPROCESS_STEPS)} or none")
+    return steps
 
 
 def _config_dict(config: Any) -> dict[str, Any]:

@@ -74,6 +74,9 @@ class PlanResult:
     n_evaluations, n_iterations : int
         Work done, for budget checks and reports.
     history : ConvergenceHistory
+    alternatives : tuple of (k, 2) float
+        Other feasible candidates (e.g. the best of each pack). The harness post-processes each
+        the same way as ``path`` and reports the shortest result; ``path`` stays the raw answer.
     message : str
         Why a run failed, or anything the planner wants a reader to know.
     extra : mapping of str to float
@@ -85,6 +88,7 @@ class PlanResult:
     n_evaluations: int = 0
     n_iterations: int = 0
     history: ConvergenceHistory = field(default_factory=ConvergenceHistory)
+    alternatives: tuple[Path, ...] = ()
     message: str = ""
     extra: Mapping[str, float] = field(default_factory=dict)
 
@@ -92,6 +96,10 @@ class PlanResult:
         path = np.array(self.path, dtype=float, copy=True).reshape(-1, 2)
         path.setflags(write=False)
         object.__setattr__(self, "path", path)
+        alts = tuple(np.array(a, dtype=float, copy=True).reshape(-1, 2) for a in self.alternatives)
+        for a in alts:
+            a.setflags(write=False)
+        object.__setattr__(self, "alternatives", alts)
 
 
 class GlobalPlanner(Protocol):

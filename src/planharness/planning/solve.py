@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import traceback
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,15 +18,34 @@ import numpy as np
 
 from planharness._typing import Path
 from planharness.maps.collision import path_free
+from planharness.maps.grid import OccupancyGrid
 from planharness.metrics.path import turn_count
 from planharness.planning.budget import Budget
 from planharness.planning.global_planner import PlanResult, path_length
+from planharness.planning.polish import polish
 from planharness.planning.prune import prune_redundant_nodes
 from planharness.planning.query import PlanningQuery
 from planharness.planning.status import PlanStatus
 
 #: Endpoint tolerance in metres: a path must start and end within this of the query's points.
 ENDPOINT_TOLERANCE_M = 1e-6
+
+#: Post-processing steps, applied in the order given: SPEC §4 pruning and the geometric polish.
+POSTPROCESS_STEPS = ("prune", "polish")
+
+
+def postprocess_path(grid: OccupancyGrid, path: Path, steps: Sequence[str]) -> tuple[Path, int]:
+    """Apply ``steps`` to one feasible path; returns the path and the segment tests spent."""
+    tests = 0
+    for step in steps:
+        if step == "prune":
+            path, t = prune_redundant_nodes(grid, path)
+        elif step == "polish":
+            path, t = polish(grid, path)
+        else:
+            raise ValueError(f"unknown post-processing step {step!r}; valid: {POSTPROCESS_STEPS}")
+        tests += t
+    return path, tests
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,7 +100,8 @@ def _finite_or_none(x: float) -> float | None:
 
 
 def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.random.Generator,
-                 *, prune: bool = True, planner_id: str | None = None) -> GlobalOutcome:
+                 *, postprocess: Sequence[str] = ("prune",),
+                 planner_id: str | None = None) -> GlobalOutcome:
     """Run ``planner.plan`` and apply the harness's checks and post-processing.
 
     Parameters
@@ -89,8 +110,9 @@ def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.ran
         A fresh planner instance.
     query, budget, rng
         Passed to ``planner.plan``; ``rng`` is the planner's own stream.
-    prune : bool
-        Apply redundant-node elimination (SPEC §4) to feasible paths.
+    postprocess : sequence of {"prune", "polish"}
+        Steps applied, in order, to the feasible raw path and to each feasible alternative the
+        planner returned; the shortest result is kept. ``()`` keeps the raw path.
     planner_id : str, optional
         Name for the outcome (default: the class's ``id``).
     """
@@ -124,8 +146,17 @@ def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.ran
         status, message = PlanStatus.INVALID_PATH, "a solution with an empty path"
     t1 = time.perf_counter()
     final, tests = raw, 0
-    if prune and feasible_raw:
-        final, tests = prune_redundant_nodes(query.grid, raw)
+    if postprocess and feasible_raw:
+        candidates = [raw] + [a for a in result.alternatives
+                              if len(a) and np.allclose(a[0], query.start)
+                              and np.allclose(a[-1], query.goal) and path_free(query.grid, a)]
+        tests += sum(len(a) - 1 for a in result.alternatives)
+        best = np.inf
+        for candidate in candidates:
+            done, t = postprocess_path(query.grid, candidate, postprocess)
+            tests += t
+            if path_length(done) < best:
+                best, final = path_length(done), done
     post = time.perf_counter() - t1
     feasible = bool(feasible_raw) and (final is raw or path_free(query.grid, final))
     return GlobalOutcome(

@@ -137,3 +137,17 @@ def test_random_float_segments_agree_with_slow_rule(seed: int) -> None:
     got = segments_free(OccupancyGrid(occ), a, b)
     want = [segment_free_slow(occ, tuple(p), tuple(q)) for p, q in zip(a, b, strict=True)]
     assert got.tolist() == want
+
+
+@settings(max_examples=300, deadline=None)
+@given(grid_and_segments())
+def test_scalar_rule_agrees_with_batched_rule(case: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+    from planharness.maps.collision import ScalarRule
+
+    occ, a, b = case
+    g = OccupancyGrid(occ, resolution=0.5, origin=np.array([-2.0, 1.0]))
+    aw, bw = g.to_world(a), g.to_world(b)
+    rule = ScalarRule(g)
+    got = [rule.segment_free(*p, *q) for p, q in zip(aw, bw, strict=True)]
+    assert got == segments_free(g, aw, bw).tolist()
+    assert [rule.point_free(*p) for p in aw] == g.point_free(aw).tolist()

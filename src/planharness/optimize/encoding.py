@@ -1,0 +1,97 @@
+"""Path encodings: decision vectors ``X (n, d)`` to paths ``(n, K + 2, 2)`` with start and goal.
+
+Shared by every metaheuristic so they are compared on equal terms; each is a named option.
+
+- ``"sorted"`` (default): K free waypoints ``(x, y)`` in the map's box, reordered along the
+  start→goal line before the path is built (GLOBAL-PLANNING.md: sorting helps).
+- ``"free"``: the same waypoints in the order the optimizer gives them.
+- ``"grid"``: the paper's own encoding (SPEC §1, §4): each waypoint snapped to the centroid of
+  the cell it falls in, then sorted as ``"sorted"``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from planharness._typing import FloatArray, Paths
+from planharness.maps.grid import OccupancyGrid
+
+EncodingName = Literal["sorted", "free", "grid"]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class WaypointEncoding:
+    """K waypoints between a fixed start and goal.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    start, goal : (2,) float
+    k : int
+        Number of free waypoints (``d = 2 k``).
+    kind : {"sorted", "free", "grid"}
+    """
+
+    grid: OccupancyGrid
+    start: FloatArray
+    goal: FloatArray
+    k: int
+    kind: EncodingName = "sorted"
+
+    @property
+    def dim(self) -> int:
+        return 2 * self.k
+
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """``lb, ub (2k,)``: the map rectangle for every waypoint."""
+        x0, x1, y0, y1 = self.grid.extent
+        return np.tile([x0, y0], self.k), np.tile([x1, y1], self.k)
+
+    def decode(self, X: FloatArray) -> Paths:
+        """``X (n, 2k)`` -> paths ``(n, k + 2, 2)``."""
+        W = np.asarray(X, dtype=float).reshape(len(X), self.k, 2)
+        if self.kind == "grid":
+            res, origin = self.grid.resolution, self.grid.origin
+            cells = np.floor((W - origin) / res)
+            cells = np.clip(cells, 0, np.array([self.grid.width - 1, self.grid.height - 1]))
+            W = origin + (cells + 0.5) * res
+        n = len(W)
+        paths = np.empty((n, self.k + 2, 2))
+        paths[:, 0] = self.start
+        paths[:, -1] = self.goal
+        if self.kind in ("sorted", "grid"):
+            direction = self.goal - self.start
+            along = W[..., 0] * direction[0] + W[..., 1] * direction[1]
+            order = np.argsort(along, axis=1, kind="stable")
+            paths[:, 1:-1] = W[np.arange(n)[:, None], order]
+        else:
+            paths[:, 1:-1] = W
+        return paths
+
+    def encode(self, path: FloatArray) -> FloatArray:
+        """A path with at most ``k`` interior nodes -> one decision vector ``(2k,)``.
+
+        Extra slots are filled with points on the path's segments (collinear, so the decoded
+        path is the same polyline). Used to write a repaired path back into the population.
+        """
+        path = np.asarray(path, dtype=float).reshape(-1, 2)
+        inner = path[1:-1]
+        if len(inner) > self.k:
+            raise ValueError(f"path has {len(inner)} interior nodes, the encoding holds {self.k}")
+        seg_len = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        extra = self.k - len(inner)
+        fill = []
+        if extra:
+            # Spread the extra points over segments in proportion to their length.
+            share = np.floor(extra * seg_len / max(seg_len.sum(), 1e-12)).astype(int)
+            while share.sum() < extra:
+                share[int(np.argmax(seg_len / (share + 1)))] += 1
+            for s, c in enumerate(share):
+                for j in range(1, c + 1):
+                    fill.append(path[s] + (path[s + 1] - path[s]) * j / (c + 1))
+        nodes = np.vstack([inner, *fill]) if fill else inner
+        along = (nodes - self.start) @ (self.goal - self.start)
+        return np.asarray(nodes[np.argsort(along, kind="stable")].reshape(-1), dtype=float)

@@ -1,0 +1,79 @@
+"""Repairing an infeasible path with detours around obstacle corners (GLOBAL-PLANNING.md).
+
+A cheap local repair for the best infeasible candidate of a search: nodes inside obstacles move
+to the nearest free cell centroid, then each blocked segment ``p -> q`` gets a detour through the
+convex obstacle corner ``c`` minimising ``|pc| + |cq|`` with both legs free; if no single corner
+works, the best corner visible from ``p`` is inserted and the repair goes on from there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from planharness._typing import Path
+from planharness.maps.collision import segments_free
+from planharness.maps.grid import OccupancyGrid
+
+
+def _corners_world(grid: OccupancyGrid) -> np.ndarray:
+    from planharness.reference.exact import convex_corners  # core reference geometry
+
+    cached = grid._cache.get("corners_world")
+    if cached is None:
+        uv, _ = convex_corners(grid)
+        cached = grid.to_world(uv)
+        grid._cache["corners_world"] = cached
+    return cached  # type: ignore[no-any-return]
+
+
+def _nearest_free(grid: OccupancyGrid, points: np.ndarray) -> np.ndarray:
+    """Move points that are inside obstacles to the centroid of the nearest free cell."""
+    out = points.copy()
+    inside = ~grid.point_free(points)
+    if inside.any():
+        _, (ii, jj) = ndimage.distance_transform_edt(grid.occ, return_indices=True)
+        uv = np.clip(np.floor(grid.to_grid_units(points[inside])).astype(int), 0,
+                     [grid.width - 1, grid.height - 1])
+        rows, cols = ii[uv[:, 1], uv[:, 0]], jj[uv[:, 1], uv[:, 0]]
+        out[inside] = grid.cell_center(rows, cols)
+    return out
+
+
+def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple[Path | None, int]:
+    """Repair ``path (k, 2)``; returns the repaired path (or ``None``) and segment tests spent."""
+    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    nodes = np.vstack([path[:1], _nearest_free(grid, path[1:-1]), path[-1:]])
+    corners = _corners_world(grid)
+    out = [nodes[0]]
+    todo = list(nodes[1:])
+    tests = 0
+    for _ in range(max_steps):
+        if not todo:
+            return np.asarray(out), tests
+        p, q = out[-1], todo[0]
+        tests += 1
+        if segments_free(grid, p[None], q[None])[0]:
+            out.append(q)
+            todo.pop(0)
+            continue
+        if len(corners) == 0:
+            return None, tests
+        m = len(corners)
+        legs = segments_free(grid, np.vstack([np.repeat(p[None], m, 0), corners]),
+                             np.vstack([corners, np.repeat(q[None], m, 0)]))
+        tests += 2 * m
+        from_p, to_q = legs[:m], legs[m:]
+        detour = np.linalg.norm(corners - p, axis=1) + np.linalg.norm(corners - q, axis=1)
+        used = np.array([np.any(np.all(np.isclose(c, out), axis=1)) for c in corners])
+        both = from_p & to_q & ~used
+        if both.any():
+            c = corners[np.flatnonzero(both)[np.argmin(detour[both])]]
+            out.extend([c, q])
+            todo.pop(0)
+            continue
+        step = from_p & ~used
+        if not step.any():
+            return None, tests
+        out.append(corners[np.flatnonzero(step)[np.argmin(detour[step])]])
+    return None, tests
