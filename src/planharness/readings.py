@@ -44,6 +44,9 @@ def collect_readings(registry: PluginRegistry | None = None) -> list[Reading]:
     if registry is not None:
         for entry in registry.planners:
             readings.extend(config_readings(entry.id, entry.item.Config))
+            # Readings that are not parameters: (name, value, note) on the planner class.
+            for name, value, note in getattr(entry.item, "readings", ()):
+                readings.append(Reading(entry.id, name, value, note))
     return sorted(readings, key=lambda r: (r.owner != "core", r.owner, r.name))
 
 

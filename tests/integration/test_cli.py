@@ -106,7 +106,7 @@ def test_a_third_party_planner_is_listed_and_plans(tmp_path: Path) -> None:
     (["plan", "paper/static-dense", "--start", "0.5", "0.5", "--goal", "25", "1",
       "--planner", "astar"], "off the map"),
     (["plan", "paper/static-dense", "--start", "0.5", "0.5", "--goal", "19.5", "19.5",
-      "--planner", "nope"], "unknown planner 'nope'; registered: astar, exact"),
+      "--planner", "nope"], "unknown planner 'nope'; registered: astar, dbo"),
     (["plan", "paper/static-dense", "--start", "0.5", "0.5", "--goal", "19.5", "19.5",
       "--planner", "astar", "--set", "conectivity=4"], "no parameter 'conectivity'; valid: connectivity"),
     (["plan", "paper/static-dense", "--start", "0.5", "0.5", "--goal", "19.5", "19.5",

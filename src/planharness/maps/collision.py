@@ -253,7 +253,10 @@ class ScalarRule:
             lo, hi = min(a_ax, a_ax + d_ax), max(a_ax, a_ax + d_ax)
             first, last = math.floor(lo) + 1, math.ceil(hi) - 1
             up_ax, up_ot = d_ax > 0, d_ot > 0
-            cell = (lambda al, ot: occ(ot, al)) if axis == 0 else (lambda al, ot: occ(al, ot))
+
+            def cell(al: int, ot: int, axis: int = axis) -> bool:
+                return occ(ot, al) if axis == 0 else occ(al, ot)
+
             for k in range(first, last + 1):
                 crossed = True
                 wv = s(a_ot + (k - a_ax) / d_ax * d_ot)

@@ -15,7 +15,6 @@ import numpy as np
 from planharness._typing import FloatArray, Paths
 from planharness.maps.grid import OccupancyGrid
 
-
 #: Upper bound on pieces per segment in :func:`sampled_violation`.
 MAX_PIECES = 24
 
@@ -53,8 +52,10 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     u = a[..., 0, None] + d[..., 0, None] * t  # (n, k-1, S)
     v = a[..., 1, None] + d[..., 1, None] * t
     width = grid.width + 2
-    # Waypoints are clipped to the map, so floor indices lie in [0, W] x [0, H]: valid padded.
-    idx = (v.astype(np.intp) + 1) * width + (u.astype(np.intp) + 1)
+    # Clip into the padded ring (off-map points count as occupied), then floor by truncation.
+    u = np.clip(u, -0.5, grid.width + 0.5) + 1.0
+    v = np.clip(v, -0.5, grid.height + 0.5) + 1.0
+    idx = v.astype(np.intp) * width + u.astype(np.intp)
     inside = grid.padded().ravel()[idx]
     per_segment = inside.mean(axis=2) * seg_len
     return np.asarray(per_segment.sum(axis=1) * grid.resolution, dtype=float)

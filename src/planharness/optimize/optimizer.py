@@ -120,6 +120,16 @@ class PopulationOptimizer(ABC):
     def best(self) -> tuple[FloatArray, FloatArray]:
         """Best position and value per pack: ``(packs, d)``, ``(packs,)``."""
 
+    def inject(self, pack: int, x: FloatArray, f: float) -> None:
+        """Put an outside solution (a repaired path) into ``pack`` in place of its worst member.
+
+        The default handles the common state layout: personal bests ``self.X (P, m, d)`` with
+        values ``self.F (P, m)``; optimizers with other state override it.
+        """
+        worst = int(np.argmax(self.F[pack]))  # type: ignore[attr-defined]
+        self.X[pack, worst] = x  # type: ignore[attr-defined]
+        self.F[pack, worst] = f  # type: ignore[attr-defined]
+
     # -- ask / tell -----------------------------------------------------------------------------
     def setup(self, problem: BoxProblem, max_iterations: int) -> None:
         self.problem = problem

@@ -6,15 +6,17 @@ with the same encoding, cost, packs, archive and repair: compared on equal terms
 
 What the search does beyond the optimizer (GLOBAL-PLANNING.md), each a named option:
 
-- ``packs``: independent sub-populations inside one vectorised population (diversity across
+- ``pack_size``: independent packs of this size inside one vectorised population (diversity across
   corridors, at no extra evaluations);
 - a **best-feasible archive** per pack, holding only paths the exact rule has verified (a best
   ranked by the sampled fitness is often a near-miss 0.1 mm inside an obstacle). Candidates with
   no sampled violation that beat their pack's verified best wait in a small pool, verified in one
   batched exact call every ``verify_every`` iterations and at the end (one call per iteration
   would cost more than the search);
-- ``repair``: if no pack ends with a feasible path, the best candidate is repaired with corner
-  detours (:mod:`planharness.optimize.repair`).
+- ``repair``: every ``repair_every`` iterations, each pack without a feasible path has its best
+  candidate repaired with corner detours (:mod:`planharness.optimize.repair`); the repaired path,
+  pruned to fit the encoding, replaces the pack's worst member so the pack can refine inside a
+  feasible corridor. If nothing is feasible at the end, the best candidates are repaired once more.
 
 The result's path is the shortest archived path; the other packs' archived paths are returned as
 ``alternatives``, which the harness post-processes the same way and may choose instead.
@@ -23,6 +25,7 @@ The result's path is the shortest archived path; the other packs' archived paths
 from __future__ import annotations
 
 import dataclasses
+import typing
 from abc import abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
@@ -38,6 +41,7 @@ from planharness.optimize.problem import BoxProblem
 from planharness.optimize.repair import corner_detour
 from planharness.planning.budget import Budget
 from planharness.planning.global_planner import ConvergenceHistory, PlanResult
+from planharness.planning.prune import prune_redundant_nodes
 from planharness.planning.query import PlanningQuery
 from planharness.planning.specs import PlannerSpecs
 from planharness.planning.status import PlanStatus
@@ -48,7 +52,8 @@ class SearchOptions:
     """Path-search options shared by every metaheuristic planner (flattened into each Config)."""
 
     waypoints: int = field(default=6, metadata={"doc": "free waypoints K between start and goal"})
-    packs: int = field(default=5, metadata={"doc": "independent packs; must divide n_pop"})
+    pack_size: int = field(default=5, metadata={
+        "doc": "members per independent pack (n_pop / pack_size packs; must divide n_pop)"})
     encoding: EncodingName = field(default="sorted", metadata={
         "doc": "waypoint encoding: sorted (along start-goal), free, or grid (SPEC §1 centroids)"})
     penalty: float = field(default=100.0, metadata={
@@ -61,24 +66,30 @@ class SearchOptions:
     verify_every: int = field(default=10, metadata={
         "doc": "iterations between batched exact checks of the archive's candidate pool"})
     repair: Literal["corner-detour", "none"] = field(default="corner-detour", metadata={
-        "doc": "repair of a pack's best when it ends infeasible"})
+        "doc": "repair of the best candidate of a pack that has no feasible path"})
+    repair_every: int = field(default=25, metadata={
+        "doc": "iterations between repairs of infeasible packs during the search; a repaired path "
+               "is written back into its pack (0: repair only at the end)"})
 
     @staticmethod
     def check(config: Any) -> None:
         if config.waypoints < 1:
             raise ValueError(f"waypoints must be >= 1, got {config.waypoints}")
-        if config.packs < 1 or config.n_pop % config.packs or config.n_pop // config.packs < 4:
-            raise ValueError(f"packs ({config.packs}) must divide n_pop ({config.n_pop}) into "
-                             f"packs of at least 4")
+        if config.pack_size < 4 or config.n_pop % config.pack_size:
+            raise ValueError(f"pack_size ({config.pack_size}) must be >= 4 and divide n_pop "
+                             f"({config.n_pop})")
         if config.penalty <= 0 or config.sample_step <= 0:
             raise ValueError("penalty and sample_step must be > 0")
         if config.verify_every < 1:
             raise ValueError(f"verify_every must be >= 1, got {config.verify_every}")
+        if config.repair_every < 0:
+            raise ValueError(f"repair_every must be >= 0, got {config.repair_every}")
 
 
 def planner_config(algorithm_config: type[Any], name: str) -> type[Any]:
     """A frozen dataclass with the algorithm's fields followed by :class:`SearchOptions`."""
-    extra = [(f.name, f.type, field(default=f.default, metadata=f.metadata))
+    hints = typing.get_type_hints(SearchOptions)  # real types, not postponed strings
+    extra = [(f.name, hints[f.name], field(default=f.default, metadata=f.metadata))
              for f in dataclasses.fields(SearchOptions)]
 
     def post_init(self: Any) -> None:
@@ -161,9 +172,10 @@ class MetaheuristicPlanner:
         x0, x1, y0, y1 = grid.extent
         step = 2.0 * (c.waypoints + 1) * float(np.hypot(x1 - x0, y1 - y0))
         cost = PenalizedLength(grid, c.penalty, step, c.sample_step)
-        optimizer = self.make_optimizer(c.packs)
+        packs = c.n_pop // c.pack_size
+        optimizer = self.make_optimizer(packs)
         m = optimizer.m
-        archive = _Archive(grid, c.packs)
+        archive = _Archive(grid, packs)
         best_any: dict[str, Any] = {"F": np.inf, "path": None}
 
         def objective(X: FloatArray) -> FloatArray:
@@ -177,30 +189,44 @@ class MetaheuristicPlanner:
                 best_any.update(F=float(F[i]), path=paths[i].copy())
             return F
 
+        repair_stats = {"tests": 0, "repaired": 0}
+
+        def repair_packs(which: np.ndarray, write_back: bool) -> None:
+            best_x, _ = optimizer.best()
+            for p in which.tolist():
+                candidate = enc.decode(best_x[p][None])[0]
+                fixed, tests = corner_detour(grid, candidate)
+                repair_stats["tests"] += tests
+                if fixed is None:
+                    continue
+                fixed, tests = prune_redundant_nodes(grid, fixed)
+                repair_stats["tests"] += tests
+                length = float(np.linalg.norm(np.diff(fixed, axis=0), axis=1).sum())
+                repair_stats["repaired"] += 1
+                if length < archive.length[p]:
+                    archive.length[p], archive.paths[p] = length, fixed
+                if write_back and len(fixed) - 2 <= c.waypoints:
+                    optimizer.inject(p, enc.encode(fixed), length)
+
         def on_iteration(iteration: int, evaluations: int) -> None:
             if iteration % c.verify_every == 0:
                 archive.verify()
+            if (c.repair != "none" and c.repair_every and iteration
+                    and iteration % c.repair_every == 0 and iteration < budget_iterations):
+                archive.verify()
+                repair_packs(np.flatnonzero(~np.isfinite(archive.length)), write_back=True)
             feasible_history.append(archive.best())
 
         problem = BoxProblem(*enc.bounds(), objective)
         feasible_history: list[float] = []
+        budget_iterations = budget.max_iterations or 10**9
         result = optimizer.run(problem, budget, rng, on_iteration=on_iteration)
         archive.verify()
         if feasible_history:
             feasible_history[-1] = archive.best()
-        repaired = 0
-        repair_tests = 0
-        if c.repair == "corner-detour" and not np.isfinite(archive.best()):
-            # Nothing feasible: repair the best candidate of each pack, best packs first.
-            for p in np.argsort(result.pack_best_f):
-                candidate = enc.decode(result.pack_best_x[p][None])[0]
-                fixed, tests = corner_detour(grid, candidate)
-                repair_tests += tests
-                if fixed is not None:
-                    archive.length[p] = float(np.linalg.norm(np.diff(fixed, axis=0), axis=1).sum())
-                    archive.paths[p] = fixed
-                    repaired += 1
-                    break
+        if c.repair != "none" and not np.isfinite(archive.best()):
+            repair_packs(np.argsort(result.pack_best_f), write_back=False)
+        repaired, repair_tests = repair_stats["repaired"], repair_stats["tests"]
         rows = [(it, ev, f, fl if np.isfinite(fl) else np.nan)
                 for (it, ev, f), fl in zip(result.history, feasible_history, strict=True)]
         history = ConvergenceHistory.from_rows(rows)

@@ -24,7 +24,7 @@ def _corners_world(grid: OccupancyGrid) -> np.ndarray:
         uv, _ = convex_corners(grid)
         cached = grid.to_world(uv)
         grid._cache["corners_world"] = cached
-    return cached  # type: ignore[no-any-return]
+    return np.asarray(cached)
 
 
 def _nearest_free(grid: OccupancyGrid, points: np.ndarray) -> np.ndarray:
@@ -48,6 +48,7 @@ def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple
     out = [nodes[0]]
     todo = list(nodes[1:])
     tests = 0
+    used = np.zeros(len(corners), dtype=bool)  # a corner is used at most once
     for _ in range(max_steps):
         if not todo:
             return np.asarray(out), tests
@@ -65,15 +66,17 @@ def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple
         tests += 2 * m
         from_p, to_q = legs[:m], legs[m:]
         detour = np.linalg.norm(corners - p, axis=1) + np.linalg.norm(corners - q, axis=1)
-        used = np.array([np.any(np.all(np.isclose(c, out), axis=1)) for c in corners])
         both = from_p & to_q & ~used
         if both.any():
-            c = corners[np.flatnonzero(both)[np.argmin(detour[both])]]
-            out.extend([c, q])
+            i = int(np.flatnonzero(both)[np.argmin(detour[both])])
+            used[i] = True
+            out.extend([corners[i], q])
             todo.pop(0)
             continue
         step = from_p & ~used
         if not step.any():
             return None, tests
-        out.append(corners[np.flatnonzero(step)[np.argmin(detour[step])]])
+        i = int(np.flatnonzero(step)[np.argmin(detour[step])])
+        used[i] = True
+        out.append(corners[i])
     return None, tests

@@ -55,8 +55,8 @@ def polish(grid: OccupancyGrid, path: Path, spacing_cells: float = 0.5,
     graph = sparse.coo_matrix((w, (i, j)), shape=(n, n)).tocsr()
     dist, pred = csgraph.dijkstra(graph, directed=False, indices=0, return_predecessors=True)
     if not np.isfinite(dist[n - 1]):
-        return path, int(len(free))  # not feasible to begin with: leave it alone
+        return path, len(free)  # not feasible to begin with: leave it alone
     order = [n - 1]
     while order[-1] != 0:
         order.append(int(pred[order[-1]]))
-    return drop_repeated_nodes(nodes[order[::-1]]), int(len(free))
+    return drop_repeated_nodes(nodes[order[::-1]]), len(free)

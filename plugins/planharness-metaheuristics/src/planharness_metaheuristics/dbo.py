@@ -23,6 +23,10 @@ from planharness_metaheuristics.chaos import tent_population
 
 ROLES = (6, 6, 7, 11)
 
+#: tan θ for θ in whole degrees 0..180, with the original code's "no move" at 90° and 180°.
+TAN_DEGREES = np.tan(np.deg2rad(np.arange(181.0)))
+TAN_DEGREES[[0, 90, 180]] = 0.0
+
 
 # -- equations --------------------------------------------------------------------------------
 def ball_rolling(X: FloatArray, X_prev: FloatArray, X_worst: FloatArray, k: float, b: float,
@@ -36,7 +40,7 @@ def dancing(X: FloatArray, X_prev: FloatArray, theta: FloatArray) -> FloatArray:
     # tan(π) is 0 but tan(π/2) is huge: both mean "no move" (original code).
     still = (np.abs(theta - np.pi / 2) < 1e-9) | (theta < 1e-9) | (np.abs(theta - np.pi) < 1e-9)
     step = np.where(still, 0.0, np.tan(theta))
-    return X + step * np.abs(X - X_prev)
+    return np.asarray(X + step * np.abs(X - X_prev), dtype=float)
 
 
 def sine_rolling(X: FloatArray, X_star: FloatArray, w_t: float, r1: float, r2: FloatArray,
@@ -75,7 +79,7 @@ def brood_bounds(X_star: FloatArray, R: float, lb: FloatArray, ub: FloatArray,
 def brood_ball(B: FloatArray, X_star: FloatArray, lb_s: FloatArray, ub_s: FloatArray,
                b1: FloatArray, b2: FloatArray) -> FloatArray:
     """SPEC §2, Eq. (5): ``X* + b1·(B − Lb*) + b2·(B − Ub*)``, clipped to ``[Lb*, Ub*]``."""
-    return np.clip(X_star + b1 * (B - lb_s) + b2 * (B - ub_s), lb_s, ub_s)
+    return np.minimum(np.maximum(X_star + b1 * (B - lb_s) + b2 * (B - ub_s), lb_s), ub_s)
 
 
 def small_beetle(X: FloatArray, lb_b: FloatArray, ub_b: FloatArray, C1: FloatArray,
@@ -86,7 +90,7 @@ def small_beetle(X: FloatArray, lb_b: FloatArray, ub_b: FloatArray, C1: FloatArr
 
 def thief(X: FloatArray, X_star: FloatArray, X_best: FloatArray, S: float, g: FloatArray) -> FloatArray:
     """SPEC §2, Eq. (7): ``X^b + S·g·(|x − X*| + |x − X^b|)``, g ~ N(0,1)^D."""
-    return X_best + S * g * (np.abs(X - X_star) + np.abs(X - X_best))
+    return np.asarray(X_best + S * g * (np.abs(X - X_star) + np.abs(X - X_best)), dtype=float)
 
 
 # -- configuration ----------------------------------------------------------------------------
@@ -105,7 +109,8 @@ class DBOConfig:
     p_dance: float = field(default=0.1, metadata={
         "doc": "probability that a ball roller dances (Eq. 3) instead of rolling",
         "reading": "SPEC §2: drawn per beetle (Algorithm 1: δ < 0.9 rolls); the original MATLAB "
-                   "code draws it once per iteration"})
+                   "code draws it once per iteration. θ of Eq. (3) is a whole number of degrees "
+                   "in 1..180 with no move at 90° and 180°, as in the original code"})
     roles: tuple[int, int, int, int] = field(default=ROLES, metadata={
         "doc": "rollers, brood balls, small beetles, thieves per 30 (ratios kept)"})
     brood: Literal["original", "centered"] = field(default="original", metadata={
@@ -209,8 +214,8 @@ class DBOOptimizer(PopulationOptimizer):
                                 2 * np.pi * U[:, :s1, :d], 4.0 * U[:, :s1, d:] - 2.0)
             rolled = np.where(Z[:, :s1, 1:2] < c.st, rolled, sine)
         # θ in whole degrees 1..180 as in the original code; 90 and 180 mean "no move".
-        theta = np.deg2rad(np.floor(Z[:, :s1, 3:4] * 180.0) + 1.0)
-        danced = dancing(Xr, Xpr, theta)
+        tan_theta = TAN_DEGREES[(Z[:, :s1, 3:4] * 180.0).astype(np.intp) + 1]
+        danced = Xr + tan_theta * np.abs(Xr - Xpr)  # Eq. (3), dancing() with the table
         new[:, :s1] = np.where(Z[:, :s1, 2:3] < c.p_dance, danced, rolled)
         # Brood balls in the shrinking region around X*.
         R = 1.0 - t / T

@@ -70,6 +70,15 @@ class GWOOptimizer(PopulationOptimizer):
     def best(self) -> tuple[FloatArray, FloatArray]:
         return self.leaders[:, 0], self.leader_f[:, 0]
 
+    def inject(self, pack: int, x: FloatArray, f: float) -> None:
+        """A wolf at ``x``, and α, β, δ updated with it."""
+        self.X[pack, -1] = x
+        F = np.full((self.packs, 1), np.inf)
+        F[pack, 0] = f
+        X = np.zeros((self.packs, 1, x.shape[0]))
+        X[pack, 0] = x
+        self._merge(X, F)
+
     def _infill(self, t: int, rng: np.random.Generator) -> FloatArray:
         # t counts from 1; the original loop's l runs from 0, so a = a_start·(1 − (t−1)/T).
         a = self.config.a_start * (1.0 - (t - 1) / self.max_iterations)

@@ -25,6 +25,15 @@ class DBO(MetaheuristicPlanner):
 
     id: ClassVar[str] = "dbo"
     Config: ClassVar[type[Any]] = DBOPlannerConfig
+    readings: ClassVar[tuple[tuple[str, str, str], ...]] = (
+        ("X_star", "best of the last evaluated population",
+         "SPEC §2: with one batched evaluation per iteration, X* (the iteration's local best) "
+         "and X^w are the best and worst of the positions evaluated last; X^b is the best "
+         "personal best so far. The original code recomputes X* after the rollers' evaluation."),
+        ("brood_bounds", "ends ordered",
+         "SPEC §2, Eq. (4): for a negative coordinate X*·(1−R) > X*·(1+R); the two ends are "
+         "swapped so the region is never empty (maps with a negative origin)."),
+    )
 
     def make_optimizer(self, packs: int) -> PopulationOptimizer:
         return DBOOptimizer(self.config, packs)

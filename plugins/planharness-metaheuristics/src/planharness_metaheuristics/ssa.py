@@ -10,13 +10,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from planharness._typing import FloatArray
+from planharness._typing import BoolArray, FloatArray
 from planharness.optimize import PopulationOptimizer
 
 EPS = 1e-50  # the ε of the vigilance update (original code: 1e-50)
 
 
-def producer_update(X: FloatArray, rank: FloatArray, alpha: FloatArray, T: int, alarm: FloatArray,
+def producer_update(X: FloatArray, rank: FloatArray, alpha: FloatArray, T: int, alarm: BoolArray,
                     Q: FloatArray) -> FloatArray:
     """Producers: ``x·exp(−i/(α·T))`` when safe (R2 < ST), else ``x + Q·L`` (a normal step)."""
     safe = X * np.exp(-rank / (alpha * T))

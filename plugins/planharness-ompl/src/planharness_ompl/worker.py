@@ -83,7 +83,7 @@ def _solve(job: OmplJob) -> OmplOutcome:
     class ExactMotionValidator(ob.MotionValidator):  # type: ignore[misc]
         """OMPL's discrete checking cuts corners: judge every motion by the exact rule."""
 
-        def checkMotion(self, s1: Any, s2: Any, *rest: Any) -> bool:  # noqa: N802 (OMPL's name)
+        def checkMotion(self, s1: Any, s2: Any, *rest: Any) -> bool:
             counter["checks"] += 1
             return rule.segment_free(s1[0], s1[1], s2[0], s2[1])
 

@@ -1,0 +1,59 @@
+"""The real OMPL (PyPI ``ompl``), with the exact rule as its motion validator."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planharness.maps import load_map, path_free
+from planharness.planning import Budget, PlanningQuery, PlanStatus
+from planharness.plugins import load_registry
+from planharness.reference import shortest_path
+
+HARNESS = str(Path(sys.executable).with_name("harness"))
+
+
+@pytest.fixture(scope="module")
+def query() -> PlanningQuery:
+    return PlanningQuery(load_map("paper/static-dense"), np.array([0.5, 0.5]), np.array([19.5, 19.5]))
+
+
+def test_rrtstar_is_seeded_exact_and_never_beats_the_optimum(query: PlanningQuery) -> None:
+    cls = load_registry().planner("ompl-rrtstar")
+    a = cls().plan(query, Budget(max_iterations=1500), np.random.default_rng(1))
+    b = cls().plan(query, Budget(max_iterations=1500), np.random.default_rng(1))
+    c = cls().plan(query, Budget(max_iterations=1500), np.random.default_rng(2))
+    assert a.status is PlanStatus.EXACT_SOLUTION
+    np.testing.assert_array_equal(a.path, b.path)  # same seed, same path (fresh child each)
+    assert not np.array_equal(a.path, c.path)
+    assert path_free(query.grid, a.path)  # OMPL's discrete checking would cut corners
+    _, optimum, _ = shortest_path(query.grid, query.start, query.goal)
+    length = float(np.linalg.norm(np.diff(a.path, axis=0), axis=1).sum())
+    assert length >= optimum - 1e-9
+    assert a.n_iterations == 1500 and a.n_evaluations > 0 and len(a.history) > 0
+
+
+def test_any_planner_by_name_and_a_bad_name_is_a_crash_not_an_exception(query: PlanningQuery) -> None:
+    cls = load_registry().planner("ompl")
+    ok = cls(cls.Config(planner="BITstar")).plan(query, Budget(max_time_s=0.3), np.random.default_rng(0))
+    assert ok.status is PlanStatus.EXACT_SOLUTION and path_free(query.grid, ok.path)
+    bad = cls(cls.Config(planner="NoSuchPlanner")).plan(query, Budget(max_time_s=0.3),
+                                                        np.random.default_rng(0))
+    assert bad.status is PlanStatus.CRASH and "no geometric planner 'NoSuchPlanner'" in bad.message
+    param = cls(cls.Config(planner="RRTstar", params={"bogus": 1})).plan(
+        query, Budget(max_time_s=0.3), np.random.default_rng(0))
+    assert param.status is PlanStatus.CRASH and "no parameter 'bogus'" in param.message
+
+
+def test_cli_output_is_clean_json_and_stderr_is_silent() -> None:
+    proc = subprocess.run([HARNESS, "plan", "paper/static-dense", "--start", "0.5", "0.5", "--goal",
+                           "19.5", "19.5", "--planner", "ompl-rrtstar", "--max-time", "0.2", "--json"],
+                          capture_output=True, text=True, check=False, timeout=120)
+    assert proc.returncode == 0
+    assert proc.stderr == ""  # no OMPL log lines, no nanobind leak warnings
+    assert json.loads(proc.stdout)["feasible"]

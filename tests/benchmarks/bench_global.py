@@ -1,0 +1,107 @@
+"""Global planners: search time (post-processing apart), feasibility and quality over seeds.
+
+``make bench`` runs the figures with 30 seeds (RRT* at 1 s: 10 seeds) and writes the table to
+``.benchmarks/global-figures.md``; ``make test`` runs each body once with 2 seeds.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from planharness.planning import Budget, PlanningQuery
+from planharness.planning.solve import postprocess_path, solve_global
+from planharness.plugins import load_registry
+from planharness.reference import shortest_path
+from planharness.seeds import planner_rng
+
+from .queries import MAPS, benchmark_query
+
+REGISTRY = load_registry()
+METAHEURISTICS = ("dbo", "idbo", "ssa", "gwo")
+PAPER = Budget(max_iterations=100)  # T = 100 with N = 50: the paper's budget
+POST = ("prune", "polish")
+
+
+@pytest.fixture(scope="module")
+def dense() -> PlanningQuery:
+    return benchmark_query("paper/static-dense")
+
+
+@pytest.mark.parametrize("repair", ["corner-detour", "none"])
+@pytest.mark.parametrize("pid", METAHEURISTICS)
+def test_search_time_n50_t100_20x20(benchmark: Any, dense: PlanningQuery, pid: str, repair: str) -> None:
+    """One search (no post-processing) on the dense paper map, N = 50, T = 100."""
+    cls = REGISTRY.planner(pid)
+    cfg = cls.Config(n_pop=50, repair=repair)
+    seeds = iter(range(10**6))
+    result = benchmark.pedantic(lambda: cls(cfg).plan(dense, PAPER, np.random.default_rng(next(seeds))),
+                                rounds=30, warmup_rounds=2)
+    benchmark.extra_info.update(evaluations=result.n_evaluations, status=result.status.value)
+
+
+def test_postprocess_time_prune_polish(benchmark: Any, dense: PlanningQuery) -> None:
+    cls = REGISTRY.planner("idbo")
+    raw = cls(cls.Config()).plan(dense, PAPER, np.random.default_rng(0)).path
+    _, tests = benchmark(postprocess_path, dense.grid, raw, POST)
+    benchmark.extra_info["segment_tests"] = tests
+
+
+def _figures(seeds: int, rrt_seeds: int) -> list[dict[str, Any]]:
+    rows = []
+    for name in MAPS:
+        q = benchmark_query(name)
+        _, optimum, _ = shortest_path(q.grid, q.start, q.goal)
+        runs: list[tuple[str, Any, Budget, int]] = [
+            (pid, REGISTRY.planner(pid).Config(n_pop=50), PAPER, seeds) for pid in METAHEURISTICS]
+        runs += [("ompl-rrtstar@0.1s", None, Budget(max_time_s=0.1), seeds),
+                 ("ompl-rrtstar@1s", None, Budget(max_time_s=1.0), rrt_seeds),
+                 ("astar", None, Budget(), 1)]
+        for label, cfg, budget, n in runs:
+            pid = label.split("@")[0]
+            cls = REGISTRY.planner(pid)
+            feasible, raw, post, wall, post_ms, repaired, search_only = 0, [], [], [], [], 0, 0
+            for seed in range(n):
+                out = solve_global(cls(cfg if cfg is not None else cls.Config()), q, budget,
+                                   planner_rng(seed, pid), postprocess=POST, planner_id=pid)
+                wall.append(out.wall_s)
+                post_ms.append(out.postprocess_s * 1e3)
+                if out.feasible:
+                    feasible += 1
+                    raw.append(out.raw_length / optimum)
+                    post.append(out.length / optimum)
+                extra = out.result.extra if out.result is not None else {}
+                repaired += int(extra.get("repaired_packs", 0) > 0)
+                search_only += int(out.feasible and extra.get("repaired_packs", 0) == 0)
+            rows.append({"map": name, "planner": label, "runs": n, "feasible": feasible / n,
+                         "feasible_without_repair": search_only / n,
+                         "raw_ratio_median": float(np.median(raw)) if raw else float("nan"),
+                         "post_ratio_median": float(np.median(post)) if post else float("nan"),
+                         "plan_ms_median": float(np.median(wall) * 1e3),
+                         "postprocess_ms_median": float(np.median(post_ms))})
+    return rows
+
+
+def test_feasibility_and_quality_figures(benchmark: Any) -> None:
+    seeds, rrt_seeds = (2, 1) if benchmark.disabled else (30, 10)
+    t0 = time.perf_counter()
+    rows = benchmark.pedantic(_figures, args=(seeds, rrt_seeds), rounds=1, iterations=1)
+    benchmark.extra_info["rows"] = rows
+    lines = ["| map | planner | runs | feasible | feasible w/o repair | raw/opt (median) | "
+             "post/opt (median) | plan ms (median) | post ms (median) |", "|" + "---|" * 9]
+    for r in rows:
+        lines.append(f"| {r['map']} | {r['planner']} | {r['runs']} | {r['feasible']:.0%} | "
+                     f"{r['feasible_without_repair']:.0%} | {r['raw_ratio_median']:.3f} | "
+                     f"{r['post_ratio_median']:.3f} | {r['plan_ms_median']:.1f} | "
+                     f"{r['postprocess_ms_median']:.1f} |")
+    out = Path(".benchmarks") / "global-figures.md"
+    out.parent.mkdir(exist_ok=True)
+    out.write_text("\n".join(lines) + f"\n\n({time.perf_counter() - t0:.0f} s)\n")
+    if not benchmark.disabled:
+        # The issue's figures: feasibility >= 95 % on every map for every metaheuristic.
+        low = [r for r in rows if r["planner"] in METAHEURISTICS and r["feasible"] < 0.95]
+        benchmark.extra_info["below_95_percent"] = [(r["map"], r["planner"]) for r in low]

@@ -1,0 +1,80 @@
+"""Encodings, the sampled violation, repair and polish, on the real paper maps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from planharness.maps import OccupancyGrid, path_free
+from planharness.optimize import pack_sizes
+from planharness.optimize.costs import PenalizedLength, path_lengths, sampled_violation
+from planharness.optimize.encoding import WaypointEncoding
+from planharness.optimize.repair import corner_detour
+from planharness.planning import Budget, PlanningQuery
+from planharness.planning.global_planner import path_length
+from planharness.planning.polish import densify, polish
+from planharness.reference import AStar, shortest_path
+
+START, GOAL = np.array([0.5, 0.5]), np.array([19.5, 19.5])
+
+
+def test_pack_sizes_keep_the_role_ratios() -> None:
+    assert pack_sizes(30, (6, 6, 7, 11)) == (6, 6, 7, 11)
+    assert pack_sizes(10, (6, 6, 7, 11)) == (2, 2, 2, 4)
+    assert sum(pack_sizes(50, (6, 6, 7, 11))) == 50
+
+
+def test_sorted_encoding_orders_waypoints_along_start_goal(dense_map: OccupancyGrid) -> None:
+    enc = WaypointEncoding(dense_map, START, GOAL, 3, "sorted")
+    X = np.array([[15.0, 15.0, 5.0, 5.0, 10.0, 10.0]])
+    paths = enc.decode(X)
+    assert paths.shape == (1, 5, 2)
+    np.testing.assert_allclose(paths[0, 1:-1], [[5, 5], [10, 10], [15, 15]])
+    free = WaypointEncoding(dense_map, START, GOAL, 3, "free").decode(X)
+    np.testing.assert_allclose(free[0, 1], [15, 15])
+    lb, ub = enc.bounds()
+    assert lb.tolist() == [0, 0] * 3 and ub.tolist() == [20, 20] * 3
+
+
+def test_encode_round_trips_a_short_path(dense_map: OccupancyGrid) -> None:
+    enc = WaypointEncoding(dense_map, START, GOAL, 5, "sorted")
+    path = np.array([START, [4.0, 3.0], [9.0, 12.0], GOAL])
+    decoded = enc.decode(enc.encode(path)[None])[0]
+    assert path_length(decoded) == pytest.approx(path_length(path))
+
+
+def test_sampled_violation_is_zero_on_free_paths_and_grows_inside(dense_map: OccupancyGrid) -> None:
+    optimal, _, _ = shortest_path(dense_map, START, GOAL)
+    assert optimal is not None
+    straight = np.array([[START, GOAL]])
+    assert sampled_violation(dense_map, optimal[None])[0] == 0.0
+    coarse = sampled_violation(dense_map, straight, 0.5)[0]
+    fine = sampled_violation(dense_map, straight, 0.01)[0]
+    assert coarse > 0 and fine == pytest.approx(coarse, rel=0.1)
+    F, length, _ = PenalizedLength(dense_map, 100.0, 1000.0)(
+        np.stack([np.vstack([optimal[:1], optimal[1:2], optimal[2:3], optimal[3:]])[:4],
+                  np.vstack([START, [1, 1], [2, 2], GOAL])]))
+    assert F[1] > F[0]  # any violation ranks behind any clean path
+    np.testing.assert_allclose(length, path_lengths(np.stack([optimal[:4], np.vstack(
+        [START, [1, 1], [2, 2], GOAL])])))
+
+
+def test_repair_makes_the_straight_line_feasible(dense_map: OccupancyGrid) -> None:
+    fixed, tests = corner_detour(dense_map, np.array([START, [10.0, 10.5], GOAL]))
+    assert fixed is not None and path_free(dense_map, fixed) and tests > 0
+
+
+def test_polish_never_lengthens_and_reaches_the_optimum_from_astar(dense_map: OccupancyGrid) -> None:
+    q = PlanningQuery(dense_map, START, GOAL)
+    raw = AStar().plan(q, Budget(), np.random.default_rng(0)).path
+    polished, tests = polish(dense_map, raw)
+    assert path_free(dense_map, polished) and tests > 0
+    assert path_length(polished) <= path_length(raw)
+    _, optimum, _ = shortest_path(dense_map, START, GOAL)
+    assert path_length(polished) == pytest.approx(optimum, rel=1e-9)  # prototype: A* + polish = 1.000
+
+
+def test_densify_keeps_the_nodes() -> None:
+    path = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]])
+    d = densify(path, 0.5)
+    assert len(d) == 7 and path_length(d) == pytest.approx(3.0)
