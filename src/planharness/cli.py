@@ -58,6 +58,20 @@ def build_parser() -> argparse.ArgumentParser:
     p_plan.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
                         help="draw the map, the path and its nodes")
 
+    p_sim = sub.add_parser("simulate", help="a dual-layer pipeline on a scenario, closed loop")
+    p_sim.add_argument("scenario", help="a scenario file (.toml) or a built-in scenario name")
+    p_sim.add_argument("--global", dest="global_id", required=True, help="global planner id")
+    p_sim.add_argument("--local", dest="local_id", required=True, help="local planner id")
+    p_sim.add_argument("--set", action="append", default=[], metavar="global.KEY=VALUE",
+                       help="a parameter of the global (global.KEY=...) or local (local.KEY=...) "
+                            "planner; repeatable")
+    p_sim.add_argument("--seed", type=int, default=0)
+    p_sim.add_argument("--postprocess", default="prune", metavar="STEPS",
+                       help="post-processing of the global path (default: prune)")
+    p_sim.add_argument("--json", action="store_true")
+    p_sim.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
+    p_sim.add_argument("--gif", type=Path, default=None, metavar="FILE.gif")
+
     p_read = sub.add_parser("readings", help="every SPEC Reading the code implements")
     p_read.add_argument("--json", action="store_true")
     return parser
@@ -66,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        handler = {"list": cmd_list, "plan": cmd_plan, "readings": cmd_readings}[args.command]
+        handler = {"list": cmd_list, "plan": cmd_plan, "simulate": cmd_simulate,
+                   "readings": cmd_readings}[args.command]
         return handler(args)
     except UserError as exc:
         print(f"harness: error: {exc}", file=sys.stderr)
@@ -241,6 +256,76 @@ def _print_plan(data: dict[str, Any]) -> None:
     if data["message"]:
         table.add_row("message", data["message"])
     Console().print(table)
+
+
+# -- simulate -------------------------------------------------------------------------------------
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from planharness.config import build_config, parse_assignments
+    from planharness.pipeline import run_pipeline
+    from planharness.plugins import load_registry
+    from planharness.scenarios.scenario import load_scenario
+
+    reg = load_registry()
+    g_cls = reg.planner(args.global_id, kind="global")
+    l_cls = reg.planner(args.local_id, kind="local")
+    params: dict[str, dict[str, Any]] = {"global": {}, "local": {}}
+    for key, value in parse_assignments(args.set).items():
+        layer, dot, name = key.partition(".")
+        if not dot or layer not in params or not name:
+            raise ConfigError(f"--set {key}=...: write global.KEY=VALUE or local.KEY=VALUE")
+        params[layer][name] = value
+    g_cfg = build_config(g_cls.Config, params["global"], args.global_id, where="--set global")
+    l_cfg = build_config(l_cls.Config, params["local"], args.local_id, where="--set local")
+    for opt, suffix in ((args.plot, (".png", ".svg", ".pdf")), (args.gif, (".gif",))):
+        if opt is not None and opt.suffix.lower() not in suffix:
+            raise ConfigError(f"{opt}: write a {' or '.join(suffix)} file")
+    scenario = load_scenario(args.scenario)
+    from planharness.planning.query import PlanningQuery
+
+    PlanningQuery(scenario.grid, scenario.start, scenario.goal).validate()
+    try:
+        local = l_cls(l_cfg)
+    except ValueError as exc:
+        raise ConfigError(f"--set local: planner {args.local_id!r}: {exc}") from None
+    outcome = run_pipeline(scenario, g_cls(g_cfg), local, args.seed, global_id=args.global_id,
+                           local_id=args.local_id,
+                           postprocess=parse_postprocess(args.postprocess))
+    if outcome.episode is not None:
+        title = (f"{scenario.id}: {args.global_id} + {args.local_id}, seed {args.seed}: "
+                 f"{outcome.metrics['termination']}")
+        if args.plot is not None:
+            from planharness.report.episodeplot import episode_figure
+
+            fig = episode_figure(scenario, outcome.episode, title)
+            args.plot.parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(args.plot, dpi=120)
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
+        if args.gif is not None:
+            from planharness.report.episodeplot import write_episode_gif
+
+            write_episode_gif(args.gif, scenario, outcome.episode)
+    data = outcome.as_dict()
+    data.update({"scenario": scenario.id, "seed": args.seed, "global_planner": args.global_id,
+                 "local_planner": args.local_id})
+    if args.json:
+        print(json.dumps(data, default=float))
+    else:
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(title=f"{args.global_id} + {args.local_id} on {scenario.id}",
+                      title_justify="left")
+        table.add_column("metric")
+        table.add_column("value")
+        for key, value in data.items():
+            if key in ("global",) or isinstance(value, dict):
+                continue
+            table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
+        table.add_row("global length", f"{data['global']['length']}")
+        Console().print(table)
+    return 0
 
 
 # -- readings -------------------------------------------------------------------------------------

@@ -87,3 +87,41 @@ def _occupied_tree(grid: OccupancyGrid) -> tuple[cKDTree, FloatArray]:
         cached = (cKDTree(centers), centers)
         grid._cache["occupied_tree"] = cached
     return cached
+
+
+#: Most lattice points :func:`clearance_lookup` precomputes for one grid.
+LATTICE_MAX_POINTS = 1_000_000
+
+
+def clearance_lookup(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
+    """Fast approximate clearance: bilinear interpolation of the exact clearance on a lattice.
+
+    The lattice (spacing ``h`` = a twentieth of a cell, coarser on very large maps so that it has
+    at most :data:`LATTICE_MAX_POINTS` points) is computed once per grid with :func:`clearance`
+    and cached. Clearance is 1-Lipschitz, so the error is below ``h / 2``; away from obstacle
+    corners, where the distance is piecewise linear, it is far smaller. For local planners,
+    which need thousands of clearances per control step.
+
+    Parameters
+    ----------
+    points : (..., 2) float
+    """
+    table = grid._cache.get("clearance_lattice")
+    if table is None:
+        x0, x1, y0, y1 = grid.extent
+        h = grid.resolution / 20
+        while ((x1 - x0) / h + 1) * ((y1 - y0) / h + 1) > LATTICE_MAX_POINTS:
+            h *= 1.5
+        nx, ny = round((x1 - x0) / h) + 1, round((y1 - y0) / h) + 1
+        xs, ys = x0 + np.arange(nx) * h, y0 + np.arange(ny) * h
+        gx, gy = np.meshgrid(xs, ys)  # (ny, nx)
+        values = clearance(grid, np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(ny, nx)
+        table = (values, h, nx, ny)
+        grid._cache["clearance_lattice"] = table
+    values, h, nx, ny = table
+    p = np.asarray(points, dtype=float)
+    coords = np.stack([(p[..., 1] - grid.origin[1]) / h, (p[..., 0] - grid.origin[0]) / h])
+    # Bilinear (order 1) in C; off the lattice it is 0 (cval): everything outside is occupied.
+    out = ndimage.map_coordinates(values, coords.reshape(2, -1), order=1, mode="constant",
+                                  cval=0.0, prefilter=False)
+    return np.asarray(out.reshape(p.shape[:-1]), dtype=float)

@@ -31,6 +31,8 @@ def draw_grid(ax: Any, grid: OccupancyGrid) -> None:
         ax.set_yticks(np.arange(y0, y1 + res / 2, res), minor=True)
         ax.grid(which="minor", color="0.85", linewidth=0.4)
         ax.tick_params(which="minor", length=0)
+    ax.set_xlim(grid.extent[0], grid.extent[1])
+    ax.set_ylim(grid.extent[2], grid.extent[3])
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")

@@ -1,17 +1,21 @@
-"""Hooks of planharness-dwa, found through its ``planharness`` entry point.
-
-A skeleton until its issue lands: it registers through the same hook path as any
-third-party plugin; the planners it will provide are added to the list below:
-DWA and IDWA local planners (issue 3/5).
-"""
+"""Hooks of planharness-dwa: registers DWA and IDWA, and adds a hook for scoring terms."""
 
 from __future__ import annotations
 
 from typing import Any
 
+import pluggy
+
 from planharness import hookimpl
+from planharness_dwa import hookspecs
+from planharness_dwa.dwa import DWA, IDWA, IDWABest
+
+
+@hookimpl
+def planharness_addhooks(pluginmanager: pluggy.PluginManager) -> None:
+    pluginmanager.add_hookspecs(hookspecs)
 
 
 @hookimpl
 def planharness_register_planners() -> list[type[Any]]:
-    return []
+    return [DWA, IDWA, IDWABest]

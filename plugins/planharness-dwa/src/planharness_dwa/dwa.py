@@ -1,0 +1,384 @@
+"""DWA (Fox, Burgard & Thrun 1997; SPEC §5) and IDWA (SPEC §6–7) in one vectorised planner.
+
+Per control step, for every ``(v, ω)`` sample of the dynamic window ``V_m ∩ V_d`` (Eqs. 15–16)
+at once: roll out the horizon (Eq. 14), measure its clearance to the static map and to the moving
+discs (DWA: where they are now; IDWA: where they will be, constant velocity), keep the
+admissible samples (the braking arc is collision-free, SPEC §7 Reading, which replaces the
+``v <= sqrt(2·dist·v̇_b)`` test of Eq. (17)), score them with the critics, normalise each term by
+its sum over the admissible samples (SPEC §5 Reading), weight (IDWA: ``s_h, s_d, s_v`` modulated
+by the risk ``r_c``, Eqs. (30)–(32)) and pick the best. The paper maximises G; the harness
+minimises everywhere, so the plugin's step log records ``−G`` as ``cost`` (DESIGN.md Reading).
+
+If no sample is admissible the tiers relax (LOCAL-PLANNING.md §4–5): (1) both margins kept;
+(2) the static margin shrinks to a hard floor of :data:`HARD_FLOOR` (a robot pressed against a
+wall may slide along it; the clearance term pushes it away); (3) the moving discs are ignored;
+(4) brake as hard as the window allows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+
+from planharness._typing import FloatArray, Path
+from planharness.maps.clearance import clearance_lookup
+from planharness.planning import Command, Observation, PlannerSpecs
+from planharness.sim.kinematics import RobotSpec, braking_rollout, rollout
+from planharness_dwa.critics import BUILTIN_CRITICS, Critic, ScoringContext
+from planharness_dwa.risk import repulsive_risk, velocity_risk
+from planharness_dwa.subgoal import SubgoalTracker, offset_bends, push_off_obstacles
+
+
+@dataclass(frozen=True, slots=True)
+class DWAConfig:
+    """Classic DWA with the paper's settings (SPEC §5, Sec. 4.2) and documented choices."""
+
+    v_max: float = field(default=1.5, metadata={"doc": "m/s (V_m)"})
+    w_max: float = field(default=0.35, metadata={"doc": "rad/s (V_m)"})
+    accel_v: float = field(default=0.2, metadata={"doc": "v̇_a, m/s²"})
+    brake_v: float = field(default=0.2, metadata={
+        "doc": "v̇_b, m/s²",
+        "reading": "SPEC §5: the paper lists v̇_b = 0, which would forbid slowing down; 0.2 m/s²"})
+    accel_w: float = field(default=0.9, metadata={"doc": "ω̇_a, rad/s²"})
+    brake_w: float = field(default=0.9, metadata={"doc": "ω̇_b, rad/s² (paper: −0.9, a sign)"})
+    v_samples: int = field(default=5, metadata={"doc": "samples of v across the window"})
+    w_samples: int = field(default=19, metadata={"doc": "samples of ω across the window"})
+    horizon_s: float = field(default=3.0, metadata={"doc": "prediction horizon (paper: 3 s)"})
+    predict_dt: float = field(default=0.1, metadata={
+        "doc": "rollout step", "reading": "SPEC §5: Δt not given in the paper; 0.1 s"})
+    s1: float = field(default=0.2, metadata={"doc": "heading weight"})
+    s2: float = field(default=0.1, metadata={"doc": "clearance weight"})
+    s3: float = field(default=0.2, metadata={"doc": "velocity weight"})
+    s_g: float = field(default=0.0, metadata={"doc": "global-path weight gl_d (IDWA: 0.3)"})
+    dist_cap: float = field(default=2.0, metadata={
+        "doc": "clearance term cap, m",
+        "reading": "SPEC §5: dist is capped so open space does not dominate; 2 m"})
+    normalisation: Literal["sum", "minmax"] = field(default="sum", metadata={
+        "doc": "σ of Eq. (18)",
+        "reading": "SPEC §5: σ divides each term by its sum over the admissible samples"})
+    static_margin: float = field(default=0.1, metadata={
+        "doc": "m kept from static obstacles",
+        "reading": "not in the paper; LOCAL-PLANNING.md §5: 0.1 m, else the robot clips corners"})
+    dynamic_margin: float = field(default=0.2, metadata={
+        "doc": "m kept from moving discs", "reading": "not in the paper; 0.2 m"})
+    admissibility: Literal["braking-arc", "paper"] = field(default="braking-arc", metadata={
+        "doc": "braking-arc: the stopping arc must be collision-free; paper: clearance > v²/2v̇_b",
+        "reading": "SPEC §7: braking distance (5.6 m) exceeds the 3 s rollout (4.5 m); check the "
+                   "braking arc itself"})
+    predict_obstacles: bool = field(default=False, metadata={
+        "doc": "score against the discs' predicted positions (IDWA) instead of current ones"})
+    adaptive_weights: bool = field(default=False, metadata={
+        "doc": "s_h, s_d, s_v modulated by the risk r_c (IDWA, Eqs. 30–32)"})
+    k_rep: float = field(default=2.0, metadata={"doc": "repulsive gain k_rep (Eq. 20)"})
+    rho0: float = field(default=2.0, metadata={
+        "doc": "influence distance ρ0 of Eq. (20), m", "reading": "SPEC §5: ρ0 not given; 2 m"})
+    f_co: float = field(default=0.15, metadata={"doc": "f_co of Eq. (28)"})
+    r_p_margin: float = field(default=0.2, metadata={
+        "doc": "r_p = obstacle radius + robot radius + this (Eq. 25)",
+        "reading": "SPEC §5: r_p not given; the disc inflated by the robot radius and 0.2 m"})
+    subgoal: Literal["lookahead", "turning-point"] = field(default="lookahead", metadata={
+        "doc": "sub-goal rule",
+        "reading": "SPEC §7: 'next turning point' read as a point 3 m ahead on the global path "
+                   "(LOCAL-PLANNING.md §6); turning-point is Algorithm 2 read literally"})
+    lookahead: float = field(default=3.0, metadata={"doc": "m ahead on the path (lookahead)"})
+    bend_offset: float = field(default=1.0, metadata={
+        "doc": "m the global path's bends are moved outward before tracking",
+        "reading": "not in the paper; LOCAL-PLANNING.md §6: bends sit on obstacle corners, "
+                   "moving them about 1 m outward keeps a disc robot off the corner"})
+    path_clearance: float = field(default=0.6, metadata={
+        "doc": "m the tracked path is pushed away from obstacles (0: track the raw path)",
+        "reading": "not in the paper: the optimal global path touches obstacle corners, a disc "
+                   "robot tracking it is drawn into them; its points are pushed up the clearance "
+                   "gradient to this distance where the corridor allows"})
+    switch_radius: float = field(default=1.5, metadata={"doc": "m (turning-point)"})
+    extra_critics: Mapping[str, float] = field(default_factory=dict, metadata={
+        "doc": "scoring terms from planharness_register_critics, by name, with their weights"})
+
+    def __post_init__(self) -> None:
+        if self.v_samples < 1 or self.w_samples < 1:
+            raise ValueError("v_samples and w_samples must be >= 1")
+        if self.horizon_s <= 0 or self.predict_dt <= 0 or self.horizon_s < self.predict_dt:
+            raise ValueError("need horizon_s >= predict_dt > 0")
+        if min(self.s1, self.s2, self.s3, self.s_g) < 0:
+            raise ValueError("weights must be >= 0")
+        if self.rho0 <= 0 or self.dist_cap <= 0:
+            raise ValueError("rho0 and dist_cap must be > 0")
+
+
+@dataclass(frozen=True, slots=True)
+class IDWAConfig(DWAConfig):
+    """IDWA: DWA with obstacle prediction, risk-adaptive weights and the gl_d term (SPEC §6–7)."""
+
+    s_g: float = field(default=0.3, metadata={"doc": "global-path weight (paper: 0.3)"})
+    predict_obstacles: bool = field(default=True, metadata={
+        "doc": "score against the discs' predicted positions (SPEC §6)"})
+    adaptive_weights: bool = field(default=True, metadata={
+        "doc": "s_h, s_d, s_v modulated by the risk r_c (Eqs. 30–32)"})
+
+
+def registered_critics() -> dict[str, Critic]:
+    """Scoring terms other plugins register through ``planharness_register_critics``."""
+    from planharness.plugins import make_plugin_manager
+
+    critics: dict[str, Critic] = {}
+    for batch in make_plugin_manager().hook.planharness_register_critics():
+        for critic in batch:
+            if critic.name in critics or critic.name in BUILTIN_CRITICS:
+                raise ValueError(f"critic {critic.name!r} is registered twice")
+            critics[critic.name] = critic
+    return critics
+
+
+def _distance(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Euclidean distance over the last axis (broadcast), via complex numbers: two array
+    operations (subtract, abs) instead of five."""
+    za = a[..., 0] + 1j * a[..., 1]
+    zb = b[..., 0] + 1j * b[..., 1]
+    return np.asarray(np.abs(za - zb), dtype=float)
+
+
+#: Metres: the static clearance no tier gives up (covers the clearance lattice's interpolation
+#: error near obstacle corners).
+HARD_FLOOR = 0.02
+
+
+class DWA:
+    """Classic DWA: moving obstacles are treated as static at their current positions."""
+
+    id: ClassVar[str] = "dwa"
+    specs: ClassVar[PlannerSpecs] = PlannerSpecs(kind="local", optimizing=False, stochastic=False)
+    Config: ClassVar[type[Any]] = DWAConfig
+    readings: ClassVar[tuple[tuple[str, str, str], ...]] = (
+        ("G_sign", "cost = −G",
+         "DESIGN.md: the harness minimises; the paper's maximised G (Eqs. 18, 34) is kept inside "
+         "the plugin and logged as cost = −G"),
+        ("time_units", "steps and seconds",
+         "SPEC §5: Tables 2–3's 'time (s)' matches control steps of 0.1 s; episodes report both "
+         "time_steps and time_s"),
+    )
+
+    def __init__(self, config: Any = None) -> None:
+        self.config = self.Config() if config is None else config
+        self.extra = registered_critics() if self.config.extra_critics else {}
+        unknown = set(self.config.extra_critics) - set(self.extra)
+        if unknown:
+            raise ValueError(f"unknown critic {sorted(unknown)[0]!r}; registered: "
+                             f"{', '.join(sorted(self.extra)) or 'none'}")
+
+    def reset(self, global_path: Path, robot_radius: float, rng: np.random.Generator) -> None:
+        c = self.config
+        self.robot_radius = robot_radius
+        self.robot = RobotSpec(radius=robot_radius, v_max=c.v_max, w_max=c.w_max,
+                               accel_v=c.accel_v, brake_v=c.brake_v, accel_w=c.accel_w,
+                               brake_w=c.brake_w)
+        path = np.asarray(global_path, dtype=float).reshape(-1, 2)
+        self._path = path
+        self._bends_done = c.bend_offset == 0 and c.path_clearance == 0
+        self.tracker = SubgoalTracker(path, c.subgoal, c.lookahead, c.switch_radius)
+        self.steps = round(c.horizon_s / c.predict_dt)
+        self.critics = [(BUILTIN_CRITICS[name], w) for name, w in
+                        (("heading", c.s1), ("clearance", c.s2), ("velocity", c.s3),
+                         ("global_path", c.s_g)) if w > 0]
+        self.critics += [(self.extra[name], w) for name, w in c.extra_critics.items()]
+
+    def compute_command(self, obs: Observation) -> Command:
+        c = self.config
+        pose = obs.pose
+        v0, w0 = float(obs.velocity[0]), float(obs.velocity[1])
+        dt_c = c.predict_dt
+        v_lo, v_hi, w_lo, w_hi = self.robot.window(v0, w0, dt_c)
+        grid_v, grid_w = np.meshgrid(np.linspace(v_lo, v_hi, c.v_samples),
+                                     np.linspace(w_lo, w_hi, c.w_samples))
+        V, W = grid_v.ravel(), grid_w.ravel()
+        if not self._bends_done:  # needs the grid, which the first observation brings
+            bent = offset_bends(obs.grid, self._path, c.bend_offset,
+                                self.robot_radius + c.static_margin + 0.1)
+            if c.path_clearance > 0:
+                bent = push_off_obstacles(obs.grid, bent, c.path_clearance)
+            self.tracker = SubgoalTracker(bent, c.subgoal, c.lookahead, c.switch_radius)
+            self._bends_done = True
+        subgoal = self.tracker.update(pose[:2], obs.grid, self.robot_radius)
+        traj = rollout(pose, V, W, dt_c, self.steps)  # (n, T, 3)
+        grid = obs.grid
+        rr = self.robot_radius
+        here_static = float(clearance_lookup(grid, pose[None, :2])[0]) - rr
+        c_static = clearance_lookup(grid, traj[..., :2]).min(axis=1) - rr  # (n,)
+        m = len(obs.obstacle_radii)
+        times = dt_c * np.arange(1, self.steps + 1)
+        if m:
+            P = self._obstacles_at(obs, times)  # (T, m, 2)
+            gaps = _distance(traj[:, :, None, :2], P[None]) - obs.obstacle_radii - rr  # (n, T, m)
+            c_moving = gaps.min(axis=(1, 2))
+            here_moving = float((np.linalg.norm(obs.obstacle_positions - pose[:2], axis=1)
+                                 - obs.obstacle_radii - rr).min())
+        else:
+            c_moving = np.full(len(V), np.inf)
+            here_moving = np.inf
+        arc_static, arc_moving = self._braking_clearance(obs, pose, V, W)
+        # A robot already inside a margin may move, as long as it does not get closer still.
+        need_d = min(c.dynamic_margin, here_moving) - 1e-9
+        soft = arc_static >= min(c.static_margin, here_static) - 1e-9
+        hard = arc_static >= min(HARD_FLOOR, here_static) - 1e-9
+        dyn = arc_moving >= need_d
+        risk = (self._risk(obs, traj, V, times, gaps) if (c.adaptive_weights and m)
+                else np.zeros(len(V)))
+        ctx = ScoringContext(traj=traj, v=V, w=W, subgoal=subgoal,
+                             clearance=np.minimum(c_static, c_moving), risk=risk,
+                             dist_cap=c.dist_cap)
+        chosen = None
+        for mask in (soft & dyn, hard & dyn, hard):
+            if mask.any():
+                chosen = self._choose(ctx, mask)
+                # Standing still is the last resort: a looser tier that moves is preferred
+                # (a robot inside its margin would otherwise park for ever).
+                if chosen.v > 1e-6 or v_hi <= 1e-6:
+                    return chosen
+        if chosen is not None:
+            if (hard & dyn & (V < 1e-6)).any() and v0 < 1e-6:
+                return self._escape(obs, pose, w_lo, w_hi, chosen)
+            return chosen
+        # Nothing admissible: brake as hard as the window allows, turning less.
+        return Command(v_lo, float(np.clip(0.0, w_lo, w_hi)), {"fallback": 1.0})
+
+    # -- parts -----------------------------------------------------------------------------------
+    def _escape(self, obs: Observation, pose: FloatArray, w_lo: float, w_hi: float,
+                chosen: Command) -> Command:
+        """Stopped with no admissible forward motion: turn in place towards the free side.
+
+        Not in the paper (a recovery, as Nav2's spin): the target direction is the clearance
+        gradient (inside the static margin), or the gradient plus the tracked path's direction,
+        so forward motion becomes admissible again.
+        """
+        p = pose[:2]
+        steps = np.array([[0.05, 0.0], [-0.05, 0.0], [0.0, 0.05], [0.0, -0.05]])
+        c4 = clearance_lookup(obs.grid, p + steps)
+        grad = np.array([c4[0] - c4[1], c4[2] - c4[3]])
+        target = grad / max(float(np.linalg.norm(grad)), 1e-9)
+        here = float(clearance_lookup(obs.grid, p[None])[0]) - self.robot_radius
+        if here >= self.config.static_margin:  # clear of walls: also face along the path
+            goal_dir = self.tracker.update(p) - p
+            target = target + goal_dir / max(float(np.linalg.norm(goal_dir)), 1e-9)
+        diff = (np.arctan2(target[1], target[0]) - pose[2] + np.pi) % (2 * np.pi) - np.pi
+        w = float(np.clip(np.sign(diff) * self.config.w_max, w_lo, w_hi))
+        return Command(0.0, w, {**chosen.scores, "escape": 1.0})
+
+    def _obstacles_at(self, obs: Observation, times: FloatArray) -> FloatArray:
+        """Disc centres at ``times`` ``(T, m, 2)``: predicted (IDWA) or frozen (DWA)."""
+        if self.config.predict_obstacles:
+            return obs.obstacle_positions[None] + times[:, None, None] * obs.obstacle_velocities[None]
+        return np.broadcast_to(obs.obstacle_positions, (len(times), *obs.obstacle_positions.shape))
+
+    def _braking_clearance(self, obs: Observation, pose: FloatArray, V: FloatArray,
+                           W: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Smallest static and moving gap (m) along each sample's braking arc, ``(n,)`` each.
+
+        ``admissibility = "paper"`` instead reads Algorithm 2 literally: the rollout's static
+        clearance minus the braking distance ``v²/2v̇_b`` (moving discs as in the arc check).
+        """
+        c = self.config
+        rr = self.robot_radius
+        arc = braking_rollout(pose, V, W, c.predict_dt, self.robot)  # (n, S, 2)
+        if c.admissibility == "paper":
+            traj = rollout(pose, V, W, c.predict_dt, self.steps)
+            reach = V**2 / (2 * max(c.brake_v, 1e-9))
+            static = clearance_lookup(obs.grid, traj[..., :2]).min(axis=1) - rr - reach
+        else:
+            static = clearance_lookup(obs.grid, arc).min(axis=1) - rr
+        if not len(obs.obstacle_radii):
+            return static, np.full(len(V), np.inf)
+        # Against the discs every second step (0.2 s): they move at most ~0.2 m in that time.
+        times = c.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
+        P = self._obstacles_at(obs, times)
+        gaps = _distance(arc[:, ::2, None, :], P[None]) - obs.obstacle_radii - rr
+        return static, gaps.min(axis=(1, 2))
+
+    def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, times: FloatArray,
+              gaps: FloatArray) -> FloatArray:
+        """r_c = max over discs of c_rep · c_v (SPEC §6, Eq. (29)), each disc taken at its
+        closest approach to the sample's trajectory over the horizon (``gaps (n, T, m)``)."""
+        c = self.config
+        n, _, m = gaps.shape
+        k = gaps.argmin(axis=1)  # (n, m): the step of closest approach
+        rows = np.arange(n)[:, None]
+        state = traj[rows, k]  # (n, m, 3)
+        P = self._obstacles_at(obs, times)[k, np.arange(m)[None, :]]  # (n, m, 2)
+        rel = P - state[..., :2]  # obstacle − robot
+        gap = gaps[rows, k, np.arange(m)[None, :]]
+        heading = state[..., 2]
+        alpha = np.abs((np.arctan2(rel[..., 1], rel[..., 0]) - heading + np.pi) % (2 * np.pi) - np.pi)
+        c_rep = repulsive_risk(gap, alpha, c.k_rep, c.rho0)
+        v_robot = V[:, None, None] * np.stack([np.cos(heading), np.sin(heading)], axis=-1)
+        rel_vel = v_robot - obs.obstacle_velocities[None]
+        r_p = obs.obstacle_radii + self.robot_radius + c.r_p_margin
+        c_v = velocity_risk(rel, rel_vel, r_p, c.f_co)
+        return np.asarray((c_rep * c_v).max(axis=1), dtype=float)
+
+    def _choose(self, ctx: ScoringContext, mask: np.ndarray) -> Command:
+        c = self.config
+        G = np.zeros(mask.sum())
+        parts: dict[str, FloatArray] = {}
+        sub = ScoringContext(traj=ctx.traj[mask], v=ctx.v[mask], w=ctx.w[mask], subgoal=ctx.subgoal,
+                             clearance=ctx.clearance[mask], risk=ctx.risk[mask], dist_cap=ctx.dist_cap)
+        for critic, weight in self.critics:
+            raw = critic.fn(sub)
+            if c.normalisation == "sum":
+                total = raw.sum()
+                term = raw / total if total > 0 else np.zeros_like(raw)
+            else:
+                span = raw.max() - raw.min()
+                term = (raw - raw.min()) / span if span > 0 else np.zeros_like(raw)
+            w = weight
+            if c.adaptive_weights and critic.modulation != "none":
+                sign = -1.0 if critic.modulation == "decrease" else 1.0
+                w = weight * np.exp(np.clip(sign * sub.risk, -50.0, 50.0))  # Eqs. (30)–(32)
+            parts[critic.name] = w * term
+            G = G + parts[critic.name]
+        best = int(np.argmax(G))
+        scores = {name: float(val[best]) for name, val in parts.items()}
+        scores["cost"] = -float(G[best])
+        scores["risk"] = float(sub.risk[best])
+        return Command(float(sub.v[best]), float(sub.w[best]), scores)
+
+
+class IDWA(DWA):
+    """IDWA (Zheng, Wang & Song 2026): prediction, adaptive weights, global-path term."""
+
+    id: ClassVar[str] = "idwa"
+    specs: ClassVar[PlannerSpecs] = PlannerSpecs(kind="local", optimizing=False, stochastic=False,
+                                                 handles_dynamic=True)
+    Config: ClassVar[type[Any]] = IDWAConfig
+    readings: ClassVar[tuple[tuple[str, str, str], ...]] = (
+        *DWA.readings,
+        ("f_alpha", "(π − α)/π + tanh(2α/π)/α",
+         "SPEC §6, Eq. (22): garbled in the text; bounded, positive, decreasing from 1 + 2/π at "
+         "α = 0 to about 0.31 at α = π (planharness_dwa.risk.f_alpha)"),
+        ("relative_velocity", "v_robot − v_obs",
+         "SPEC §6, Eq. (24): the paper writes v_c + v_obs; the relative velocity of the robot "
+         "with respect to the obstacle is used"),
+        ("theta_co", "atan2", "SPEC §6, Eq. (23): the azimuth via atan2, not |·|/|·|"),
+        ("risk_point", "closest approach over the horizon",
+         "SPEC §6: r_c per sample is the largest c_rep·c_v over the discs, each at its closest "
+         "approach to the sample's predicted trajectory"),
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class IDWABestConfig(IDWAConfig):
+    """IDWA's best settings here: the paper's IDWA without the global-path term (s_g = 0).
+
+    With sum normalisation gl_d outweighs the other terms and pulls the robot across corners
+    and into the discs' way (LOCAL-PLANNING.md §2); following the (pushed-off) global path
+    through the heading term alone is safer. Everything else is IDWA's.
+    """
+
+    s_g: float = field(default=0.0, metadata={"doc": "global-path weight (best settings: off)"})
+
+
+class IDWABest(IDWA):
+    """IDWA with its best settings (s_g = 0): see IDWABestConfig."""
+
+    id: ClassVar[str] = "idwa-best"
+    Config: ClassVar[type[Any]] = IDWABestConfig

@@ -1,0 +1,59 @@
+"""Episode metrics, with their definitions (docs/simulation.md repeats them).
+
+- ``success``: reached the goal within tolerance with no collision event.
+- ``collisions``: collision events (entries into contact; a run of touching steps is one event),
+  whether the robot moved or not.
+- ``min_clearance_static`` / ``min_clearance_moving``: smallest gap in metres between the robot
+  disc and the static map (exact) / any moving disc, over the episode (negative: overlap).
+- ``min_clearance``: the smaller of the two.
+- ``length``: executed path length, metres (sum of the steps' displacements).
+- ``time_s`` / ``time_steps``: simulated travel time in seconds and in control steps
+  (SPEC §5 Reading: the paper's "time" matches steps, not seconds; both are reported).
+- ``turns``: turning manoeuvres, i.e. maximal runs of steps with ``|ω|`` above
+  :data:`TURN_OMEGA` rad/s.
+- ``heading_change``: total absolute heading change, radians.
+- ``mean_abs_omega``: mean ``|ω|`` over the steps, rad/s.
+- ``step_time_mean_s`` / ``step_time_p95_s``: wall time of the planner call per control step.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from planharness.sim.episode import EpisodeResult
+
+#: |ω| above which a step counts as turning (rad/s), for ``turns``.
+TURN_OMEGA = 0.05
+
+
+def episode_metrics(ep: EpisodeResult) -> dict[str, Any]:
+    s = ep.steps
+    n = len(s.t)
+    xy = s.pose[:, :2]
+    length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum()) if n > 1 else 0.0
+    turning = np.abs(s.w) > TURN_OMEGA
+    turns = int(np.count_nonzero(turning[1:] & ~turning[:-1]) + (turning[0] if n else 0))
+    heading = float(np.abs(np.diff(s.pose[:, 2])).sum()) if n > 1 else 0.0
+    cs = float(s.clearance_static.min()) if n else math.nan
+    cm = float(s.clearance_moving.min()) if n else math.inf
+    return {
+        "success": ep.success,
+        "termination": ep.termination,
+        "collisions": ep.collisions,
+        "collided_while_stopped": ep.collided_while_stopped,
+        "min_clearance_static": cs,
+        "min_clearance_moving": cm if math.isfinite(cm) else None,
+        "min_clearance": min(cs, cm) if n else math.nan,
+        "length": length,
+        "time_s": n * ep.dt,
+        "time_steps": n,
+        "turns": turns,
+        "heading_change": heading,
+        "mean_abs_omega": float(np.abs(s.w).mean()) if n else 0.0,
+        "step_time_mean_s": float(s.plan_s.mean()) if n else 0.0,
+        "step_time_p95_s": float(np.percentile(s.plan_s, 95)) if n else 0.0,
+        "message": ep.message,
+    }

@@ -1,0 +1,58 @@
+"""Dual-layer pipelines: a global planner's post-processed path gives a local planner its
+sub-goals, and the closed loop runs on the scenario.
+
+Seeds (DESIGN.md): the environment (this seed's obstacles) comes from
+``SeedSequence(seed, spawn_key=(scenario,))`` and is shared by every pipeline, so comparisons
+are paired; each planner gets its own stream keyed by its id.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from planharness.metrics.episode import episode_metrics
+from planharness.planning.budget import Budget
+from planharness.planning.query import PlanningQuery
+from planharness.planning.solve import GlobalOutcome, solve_global
+from planharness.scenarios.scenario import Scenario
+from planharness.seeds import planner_rng, stable_int
+from planharness.sim.episode import EpisodeResult, run_episode
+
+
+def environment_rng(seed: int, scenario_id: str, repetition: int = 0) -> np.random.Generator:
+    """The stream that realises a scenario's randomness (shared by every planner)."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(stable_int(scenario_id),
+                                                                         repetition)))
+
+
+@dataclass(frozen=True, slots=True)
+class PipelineOutcome:
+    global_plan: GlobalOutcome
+    episode: EpisodeResult | None
+    metrics: dict[str, Any]
+
+    def as_dict(self) -> dict[str, Any]:
+        g = self.global_plan.as_dict()
+        return {**self.metrics, "global": g}
+
+
+def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, seed: int,
+                 *, global_id: str, local_id: str, budget: Budget | None = None,
+                 postprocess: tuple[str, ...] = ("prune",), repetition: int = 0) -> PipelineOutcome:
+    """Plan globally, then drive the robot with the local planner through this seed's obstacles."""
+    query = PlanningQuery(scenario.grid, scenario.start, scenario.goal, scenario.robot.radius)
+    if budget is None:
+        budget = getattr(type(global_planner), "default_budget", Budget())
+    plan = solve_global(global_planner, query, budget, planner_rng(seed, global_id, repetition),
+                        postprocess=postprocess, planner_id=global_id)
+    obstacles = scenario.realise(environment_rng(seed, scenario.id, repetition))
+    if not plan.feasible:
+        metrics = {"success": False, "termination": "no_global_path", "collisions": 0,
+                   "message": plan.message or "the global planner found no feasible path"}
+        return PipelineOutcome(plan, None, metrics)
+    episode = run_episode(scenario, local_planner, plan.path, obstacles,
+                          planner_rng(seed, local_id, repetition))
+    return PipelineOutcome(plan, episode, episode_metrics(episode))
