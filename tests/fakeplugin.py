@@ -45,12 +45,18 @@ def planharness_register_planners():
 '''
 
 
-def write_plugin(root: Path, dist: str, module: str, planner_id: str, version: str = "0.1") -> Path:
-    """Create ``root/<module>.py`` and ``root/<dist>-<version>.dist-info``; return ``root``."""
+def write_dist(root: Path, dist: str, module: str, source: str, version: str = "0.1") -> Path:
+    """Create ``root/<module>.py`` holding ``source`` and a ``<dist>-<version>.dist-info`` whose
+    ``planharness`` entry point names it; return ``root``."""
     root.mkdir(parents=True, exist_ok=True)
-    (root / f"{module}.py").write_text(PLANNER_MODULE.replace("{planner_id}", planner_id))
+    (root / f"{module}.py").write_text(source)
     info = root / f"{dist.replace('-', '_')}-{version}.dist-info"
     info.mkdir()
     (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: {version}\n")
     (info / "entry_points.txt").write_text(f"[planharness]\n{module} = {module}\n")
     return root
+
+
+def write_plugin(root: Path, dist: str, module: str, planner_id: str, version: str = "0.1") -> Path:
+    """A third-party distribution registering the test planner ``Straight`` as ``planner_id``."""
+    return write_dist(root, dist, module, PLANNER_MODULE.replace("{planner_id}", planner_id), version)

@@ -98,10 +98,11 @@ def test_feasibility_and_quality_figures(benchmark: Any) -> None:
                      f"{r['feasible_without_repair']:.0%} | {r['raw_ratio_median']:.3f} | "
                      f"{r['post_ratio_median']:.3f} | {r['plan_ms_median']:.1f} | "
                      f"{r['postprocess_ms_median']:.1f} |")
+    if benchmark.disabled:
+        return  # `make test`: the body ran once; keep the last real figures
     out = Path(".benchmarks") / "global-figures.md"
     out.parent.mkdir(exist_ok=True)
     out.write_text("\n".join(lines) + f"\n\n({time.perf_counter() - t0:.0f} s)\n")
-    if not benchmark.disabled:
-        # The figures: feasibility >= 95 % on every map for every metaheuristic.
-        low = [r for r in rows if r["planner"] in METAHEURISTICS and r["feasible"] < 0.95]
-        benchmark.extra_info["below_95_percent"] = [(r["map"], r["planner"]) for r in low]
+    # The figures: feasibility >= 95 % on every map for every metaheuristic.
+    low = [r for r in rows if r["planner"] in METAHEURISTICS and r["feasible"] < 0.95]
+    benchmark.extra_info["below_95_percent"] = [(r["map"], r["planner"]) for r in low]

@@ -79,6 +79,8 @@ def test_success_rates_over_seeds(benchmark: Any) -> None:
     lines += [f"| {r['scenario']} | {r['pipeline']} | {r['seeds']} | {r['success']:.0%} | "
               f"{r['collided']:.0%} | {r['threatened']:.0%} | {r['length_median']:.2f} | "
               f"{r['steps_median']:.0f} |" for r in rows]
+    if benchmark.disabled:
+        return  # `make test`: the body ran once; keep the last real figures
     out = Path(".benchmarks") / "local-figures.md"
     out.parent.mkdir(exist_ok=True)
     out.write_text("\n".join(lines) + f"\n\n({time.perf_counter() - t0:.0f} s)\n")

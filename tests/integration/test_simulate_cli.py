@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ..fakeplugin import write_dist
+
 HARNESS = str(Path(sys.executable).with_name("harness"))
 
 
@@ -66,11 +68,7 @@ def planharness_register_critics():
 
 
 def test_a_third_party_critic_changes_the_choice(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    (tmp_path / "slow_critic.py").write_text(CRITIC_PLUGIN)
-    info = tmp_path / "slow_critic-1.0.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: slow-critic\nVersion: 1.0\n")
-    (info / "entry_points.txt").write_text("[planharness]\nslow_critic = slow_critic\n")
+    write_dist(tmp_path, "slow-critic", "slow_critic", CRITIC_PLUGIN, "1.0")
     monkeypatch.syspath_prepend(str(tmp_path))
     from planharness.plugins import load_registry
     from planharness.scenarios import load_scenario

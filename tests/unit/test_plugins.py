@@ -11,7 +11,7 @@ import pytest
 from planharness.errors import PluginError
 from planharness.plugins import DISABLE_ENV, load_registry, make_plugin_manager
 
-from ..fakeplugin import write_plugin
+from ..fakeplugin import write_dist, write_plugin
 
 
 @pytest.fixture
@@ -67,15 +67,11 @@ def test_a_plugin_can_add_hooks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     (tmp_path / "extra_specs.py").write_text(
         "import pluggy\nspec = pluggy.HookspecMarker('planharness')\n"
         "@spec\ndef planharness_register_widgets():\n    return []\n")
-    (tmp_path / "adds_hooks.py").write_text(
-        "from planharness import hookimpl\nimport extra_specs\n"
-        "@hookimpl\ndef planharness_addhooks(pluginmanager):\n"
-        "    pluginmanager.add_hookspecs(extra_specs)\n"
-        "@hookimpl\ndef planharness_register_widgets():\n    return ['w']\n")
-    info = tmp_path / "adds_hooks-1.0.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: adds-hooks\nVersion: 1.0\n")
-    (info / "entry_points.txt").write_text("[planharness]\nadds_hooks = adds_hooks\n")
+    write_dist(tmp_path, "adds-hooks", "adds_hooks",
+               "from planharness import hookimpl\nimport extra_specs\n"
+               "@hookimpl\ndef planharness_addhooks(pluginmanager):\n"
+               "    pluginmanager.add_hookspecs(extra_specs)\n"
+               "@hookimpl\ndef planharness_register_widgets():\n    return ['w']\n", "1.0")
     monkeypatch.syspath_prepend(str(tmp_path))
     pm = make_plugin_manager()
     assert pm.hook.planharness_register_widgets() == [["w"]]

@@ -116,9 +116,15 @@ class PopulationOptimizer(ABC):
     def _advance(self, X: FloatArray, F: FloatArray) -> None:
         """Take the evaluated population of this iteration."""
 
-    @abstractmethod
     def best(self) -> tuple[FloatArray, FloatArray]:
-        """Best position and value per pack: ``(packs, d)``, ``(packs,)``."""
+        """Best position and value per pack: ``(packs, d)``, ``(packs,)``.
+
+        The default reads the common layout of personal bests ``self.X (P, m, d)`` with values
+        ``self.F (P, m)``; optimizers with other state override it.
+        """
+        i = np.argmin(self.F, axis=1)  # type: ignore[attr-defined]
+        p = np.arange(self.packs)
+        return self.X[p, i], self.F[p, i]  # type: ignore[attr-defined]
 
     def inject(self, pack: int, x: FloatArray, f: float) -> None:
         """Put an outside solution (a repaired path) into ``pack`` in place of its worst member.

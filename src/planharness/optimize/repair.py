@@ -60,12 +60,22 @@ def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple
             continue
         if len(corners) == 0:
             return None, tests
-        m = len(corners)
-        legs = segments_free(grid, np.vstack([np.repeat(p[None], m, 0), corners]),
-                             np.vstack([corners, np.repeat(q[None], m, 0)]))
-        tests += 2 * m
-        from_p, to_q = legs[:m], legs[m:]
         detour = np.linalg.norm(corners - p, axis=1) + np.linalg.norm(corners - q, axis=1)
+        # Corners in an ellipse around the blocked segment first (cheap); all if none works.
+        span = float(np.linalg.norm(q - p))
+        near = detour <= span + max(4.0 * grid.resolution, 0.5 * span)
+        for cand in (near & ~used, ~near & ~used):
+            idx = np.flatnonzero(cand)
+            if len(idx) == 0:
+                continue
+            legs = segments_free(grid, np.vstack([np.repeat(p[None], len(idx), 0), corners[idx]]),
+                                 np.vstack([corners[idx], np.repeat(q[None], len(idx), 0)]))
+            tests += 2 * len(idx)
+            from_p = np.zeros(len(corners), dtype=bool)
+            to_q = np.zeros(len(corners), dtype=bool)
+            from_p[idx], to_q[idx] = legs[:len(idx)], legs[len(idx):]
+            if (from_p & to_q).any() or from_p.any():
+                break
         both = from_p & to_q & ~used
         if both.any():
             i = int(np.flatnonzero(both)[np.argmin(detour[both])])

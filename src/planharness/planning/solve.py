@@ -33,6 +33,10 @@ ENDPOINT_TOLERANCE_M = 1e-6
 #: Post-processing steps, applied in the order given: SPEC §4 pruning and the geometric polish.
 POSTPROCESS_STEPS = ("prune", "polish")
 
+#: With several candidates, only this many (the shortest after the steps before "polish") are
+#: polished: polishing costs about as much as a search (GLOBAL-PLANNING.md §3).
+POLISH_CANDIDATES = 3
+
 
 def postprocess_path(grid: OccupancyGrid, path: Path, steps: Sequence[str]) -> tuple[Path, int]:
     """Apply ``steps`` to one feasible path; returns the path and the segment tests spent."""
@@ -151,9 +155,19 @@ def solve_global(planner: Any, query: PlanningQuery, budget: Budget, rng: np.ran
                               if len(a) and np.allclose(a[0], query.start)
                               and np.allclose(a[-1], query.goal) and path_free(query.grid, a)]
         tests += sum(len(a) - 1 for a in result.alternatives)
-        best = np.inf
+        steps = list(postprocess)
+        cut = steps.index("polish") if "polish" in steps else len(steps)
+        staged = []
         for candidate in candidates:
-            done, t = postprocess_path(query.grid, candidate, postprocess)
+            done, t = postprocess_path(query.grid, candidate, steps[:cut])
+            tests += t
+            staged.append(done)
+        if cut < len(steps):
+            staged.sort(key=path_length)
+            staged = staged[:POLISH_CANDIDATES]
+        best = np.inf
+        for candidate in staged:
+            done, t = postprocess_path(query.grid, candidate, steps[cut:])
             tests += t
             if path_length(done) < best:
                 best, final = path_length(done), done

@@ -181,11 +181,6 @@ class DBOOptimizer(PopulationOptimizer):
         self.X_last = self.X.copy()  # positions evaluated last (for X* and X^w)
         self.F_last = self.F.copy()
 
-    def best(self) -> tuple[FloatArray, FloatArray]:
-        i = np.argmin(self.F, axis=1)
-        p = np.arange(self.packs)
-        return self.X[p, i], self.F[p, i]
-
     def _infill(self, t: int, rng: np.random.Generator) -> FloatArray:
         c = self.config
         P, m, d = self.X.shape

@@ -77,11 +77,6 @@ class SSAOptimizer(PopulationOptimizer):
     def _setup_state(self, X: FloatArray, F: FloatArray) -> None:
         self.X, self.F = self.packed(X.copy()), self.packed(F.copy())
 
-    def best(self) -> tuple[FloatArray, FloatArray]:
-        i = np.argmin(self.F, axis=1)
-        p = np.arange(self.packs)
-        return self.X[p, i], self.F[p, i]
-
     def _infill(self, t: int, rng: np.random.Generator) -> FloatArray:
         c = self.config
         P, m, d = self.X.shape
