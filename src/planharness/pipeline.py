@@ -48,11 +48,11 @@ def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, se
         budget = getattr(type(global_planner), "default_budget", Budget())
     plan = solve_global(global_planner, query, budget, planner_rng(seed, global_id, repetition),
                         postprocess=postprocess, planner_id=global_id)
-    obstacles = scenario.realise(environment_rng(seed, scenario.id, repetition))
     if not plan.feasible:
         metrics = {"success": False, "termination": "no_global_path", "collisions": 0,
                    "message": plan.message or "the global planner found no feasible path"}
         return PipelineOutcome(plan, None, metrics)
+    obstacles = scenario.realise(environment_rng(seed, scenario.id, repetition), plan.path)
     episode = run_episode(scenario, local_planner, plan.path, obstacles,
                           planner_rng(seed, local_id, repetition))
     return PipelineOutcome(plan, episode, episode_metrics(episode))

@@ -30,8 +30,9 @@ PIPELINES = {
 }
 
 
-def _threatened(scenario: Any, static_traj: np.ndarray, dt: float, seed: int) -> bool:
-    obstacles = scenario.realise(environment_rng(seed, scenario.id))
+def _threatened(scenario: Any, static_traj: np.ndarray, global_path: np.ndarray, dt: float,
+                seed: int) -> bool:
+    obstacles = scenario.realise(environment_rng(seed, scenario.id), global_path)
     field = ObstacleField(obstacles, scenario.grid, scenario.obstacles_pass_through_cells)
     for k in range(len(static_traj)):
         field.advance(dt)
@@ -60,8 +61,14 @@ def _success_table(seeds: int) -> list[dict[str, Any]]:
                     lengths.append(m["length"])
                     steps.append(m["time_steps"])
                 if static.episode is not None:
-                    threatened += _threatened(scenario, static.episode.steps.pose[:, :2],
-                                              scenario.dt, seed)
+                    # The unperturbed run of this seed's global path (deterministic planners
+                    # aside, each seed has its own global path, so its own unperturbed run).
+                    alone = run_pipeline(scenario.without_obstacles(), g_cls(g_cls.Config(**gp)),
+                                         l_cls(l_cls.Config(**lp)), seed, global_id=gid,
+                                         local_id=lid)
+                    if alone.episode is not None:
+                        threatened += _threatened(scenario, alone.episode.steps.pose[:, :2],
+                                                  alone.global_plan.path, scenario.dt, seed)
             rows.append({"scenario": name, "pipeline": label, "seeds": seeds, "success": ok / seeds,
                          "collided": collided / seeds, "threatened": threatened / seeds,
                          "length_median": float(np.median(lengths)) if lengths else float("nan"),

@@ -52,26 +52,39 @@ CollisionPolicy = Literal["stop", "continue"]
 SCENARIO_KEYS = {"id", "map", "start", "goal", "start_heading", "dt", "time_limit_s",
                  "goal_tolerance", "collision", "obstacles_pass_through_cells", "jitter_time",
                  "jitter_position", "description", "sensor_range"}
-OBSTACLE_KEYS = {"position", "meet", "meet_time_s", "velocity", "radius", "mode", "to"}
+OBSTACLE_KEYS = {"position", "meet", "meet_at", "meet_time_s", "velocity", "speed", "side",
+                 "radius", "mode", "to"}
 
 
 @dataclass(frozen=True, slots=True)
 class ObstacleSpec:
-    """An obstacle as written: either a position at t = 0, or where and when it meets the path."""
+    """An obstacle as written, in one of three ways: a ``position`` at t = 0 and a ``velocity``;
+    a fixed ``meet`` point and ``meet_time_s`` with a ``velocity``; or ``meet_at`` metres along
+    the run's own global path at ``meet_time_s``, crossing it at ``speed`` towards its ``side``
+    ("left" or "right" of the path's direction there)."""
 
-    velocity: tuple[float, float]
+    velocity: tuple[float, float] = (0.0, 0.0)
     radius: float = 0.5
     mode: str = "constant"
     position: tuple[float, float] | None = None
     meet: tuple[float, float] | None = None
+    meet_at: float | None = None
     meet_time_s: float | None = None
+    speed: float = 0.5
+    side: str = "right"
     to: tuple[float, float] | None = None
 
-    def realise(self, jitter_time: float, jitter_position: float,
-                rng: np.random.Generator) -> MovingObstacle:
+    def realise(self, jitter_time: float, jitter_position: float, rng: np.random.Generator,
+                global_path: FloatArray | None = None) -> MovingObstacle:
         """The concrete obstacle for one seed (jitter applies to meeting obstacles)."""
         v = np.asarray(self.velocity, dtype=float)
-        if self.meet is not None and self.meet_time_s is not None:
+        if self.meet_at is not None and self.meet_time_s is not None:
+            point, direction = _point_along(global_path, self.meet_at)
+            normal = np.array([direction[1], -direction[0]])  # right of the direction
+            v = self.speed * (normal if self.side == "right" else -normal)
+            t = self.meet_time_s * (1.0 + rng.uniform(-jitter_time, jitter_time))
+            pos = point + rng.uniform(-jitter_position, jitter_position, 2) - v * t
+        elif self.meet is not None and self.meet_time_s is not None:
             t = self.meet_time_s * (1.0 + rng.uniform(-jitter_time, jitter_time))
             meet = np.asarray(self.meet, dtype=float) + rng.uniform(-jitter_position,
                                                                     jitter_position, 2)
@@ -81,6 +94,21 @@ class ObstacleSpec:
         return MovingObstacle(position=(float(pos[0]), float(pos[1])),
                               velocity=(float(v[0]), float(v[1])), radius=self.radius,
                               mode=self.mode, to=self.to)  # type: ignore[arg-type]
+
+
+def _point_along(path: FloatArray | None, s: float) -> tuple[FloatArray, FloatArray]:
+    """The point ``s`` metres along ``path (k, 2)`` and the unit direction there."""
+    if path is None or len(path) < 2:
+        raise ValueError("an obstacle given by meet_at needs the global path")
+    p = np.asarray(path, dtype=float)
+    seg = np.diff(p, axis=0)
+    length = np.linalg.norm(seg, axis=1)
+    keep = length > 0
+    seg, length, start = seg[keep], length[keep], p[:-1][keep]
+    cum = np.concatenate([[0.0], np.cumsum(length)])
+    i = int(np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(length) - 1))
+    f = float(np.clip((s - cum[i]) / length[i], 0.0, 1.0))
+    return start[i] + f * seg[i], seg[i] / length[i]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -106,9 +134,16 @@ class Scenario:
     description: str = ""
     source: str = ""
 
-    def realise(self, rng: np.random.Generator) -> tuple[MovingObstacle, ...]:
-        """This seed's obstacles (the environment stream: shared by every planner)."""
-        return tuple(o.realise(self.jitter_time, self.jitter_position, rng) for o in self.obstacles)
+    def realise(self, rng: np.random.Generator,
+                global_path: FloatArray | None = None) -> tuple[MovingObstacle, ...]:
+        """This seed's obstacles from the environment stream (the same draws for every planner).
+
+        Obstacles given by ``meet_at`` cross ``global_path`` (default: the straight line from
+        start to goal), so they meet every pipeline on the route it really plans.
+        """
+        path = np.stack([self.start, self.goal]) if global_path is None else global_path
+        return tuple(o.realise(self.jitter_time, self.jitter_position, rng, path)
+                     for o in self.obstacles)
 
     def without_obstacles(self) -> Scenario:
         return dataclasses.replace(self, obstacles=(), id=self.id + "/static")
@@ -189,18 +224,24 @@ def scenario_from_dict(data: dict[str, Any], path: Path, overrides: dict[str, An
         if bad:
             raise UserError(f"{where}.{sorted(bad)[0]}: unknown key; valid: "
                             f"{', '.join(sorted(OBSTACLE_KEYS))}")
-        if "velocity" not in ob:
+        ways = [("position" in ob), ("meet" in ob), ("meet_at" in ob)]
+        if sum(ways) != 1 or (not ways[0] and "meet_time_s" not in ob):
+            raise UserError(f"{where}: give exactly one of position, meet (with meet_time_s), or "
+                            f"meet_at (with meet_time_s)")
+        if "meet_at" not in ob and "velocity" not in ob:
             raise UserError(f"{where}.velocity is required ([vx, vy] in m/s)")
-        has_meet = "meet" in ob or "meet_time_s" in ob
-        if has_meet == ("position" in ob) or (has_meet and not ("meet" in ob and "meet_time_s" in ob)):
-            raise UserError(f"{where}: give either position, or both meet and meet_time_s")
+        side = ob.get("side", "right")
+        if side not in ("left", "right"):
+            raise UserError(f"{where}.side = {side!r}; valid: 'left', 'right'")
         mode = ob.get("mode", "constant")
         if mode not in ("constant", "patrol", "bounce"):
             raise UserError(f"{where}.mode = {mode!r}; valid: 'constant', 'patrol', 'bounce'")
         if mode == "patrol" and "to" not in ob:
             raise UserError(f"{where}.to is required for mode 'patrol'")
         obstacles.append(ObstacleSpec(
-            velocity=_pair(ob["velocity"], f"{where}.velocity"),
+            velocity=_pair(ob["velocity"], f"{where}.velocity") if "velocity" in ob else (0.0, 0.0),
+            meet_at=_number(ob, "meet_at", where, 0.0, positive=False) if "meet_at" in ob else None,
+            speed=_number(ob, "speed", where, 0.5), side=side,
             radius=_number(ob, "radius", where, 0.5), mode=mode,
             position=_pair(ob["position"], f"{where}.position") if "position" in ob else None,
             meet=_pair(ob["meet"], f"{where}.meet") if "meet" in ob else None,

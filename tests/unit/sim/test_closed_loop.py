@@ -89,7 +89,7 @@ def test_every_chosen_command_lies_in_the_dynamic_window(local_id: str, seed: in
 def test_same_seed_same_episode_and_metrics(local_id: str) -> None:
     sc = load_scenario("paper/dynamic-single")
     path, _, _ = shortest_path(sc.grid, sc.start, sc.goal)
-    eps = [run_episode(sc, REGISTRY.planner(local_id)(), path, sc.realise(np.random.default_rng(4)),
+    eps = [run_episode(sc, REGISTRY.planner(local_id)(), path, sc.realise(np.random.default_rng(4), path),
                        np.random.default_rng(0)) for _ in range(2)]
     np.testing.assert_array_equal(eps[0].steps.pose, eps[1].steps.pose)
     m = episode_metrics(eps[0])
