@@ -17,14 +17,19 @@ $(STAMP): pyproject.toml $(PLUGINS)
 
 setup: $(STAMP)
 
-# The main job. Until the suites issue lands this is the demo plan: the exact any-angle optimum
-# and 8-connected A* on the dense paper map, each written as a picture under reports/demo/.
+# The main job. Until the suites issue lands this is a demo: the exact any-angle optimum, A* and
+# IDBO on the dense paper map, and IDBO + IDWA through three moving discs, each written as a
+# picture under reports/demo/.
 run: setup
 	$(VENV)/bin/harness list
 	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
 		--planner exact --plot reports/demo/exact.png
 	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
 		--planner astar --plot reports/demo/astar.png
+	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
+		--planner idbo --postprocess prune,polish --plot reports/demo/idbo.png
+	$(VENV)/bin/harness simulate paper/dynamic-multi --global idbo --local idwa \
+		--plot reports/demo/idbo-idwa.png
 
 lint: setup
 	$(VENV)/bin/ruff check src plugins tests

@@ -19,11 +19,12 @@ Format (docs/scenarios.md has the full reference)::
     radius = 0.2
 
     [[obstacle]]
-    meet = [10.0, 7.5]                # where it crosses the global path ...
-    meet_time_s = 12.0                # ... and when; or give `position` (at t = 0) instead
-    velocity = [0.22, -0.45]
+    meet_at = 12.0                    # metres along the run's own global path ...
+    meet_time_s = 15.0                # ... and when it crosses it
+    speed = 0.5                       # perpendicular to the path, towards
+    side = "right"                    # its right (or "left")
     radius = 0.5
-    mode = "constant"                 # "patrol" (with `to`) or "bounce"
+    # or: meet = [x, y] + meet_time_s + velocity; or: position + velocity (+ mode, to)
 
 Every error is a :class:`~planharness.errors.UserError` naming the file, the key and what is valid.
 """
