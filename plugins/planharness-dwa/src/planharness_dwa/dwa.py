@@ -204,8 +204,10 @@ class DWA:
         traj = rollout(pose, V, W, dt_c, self.steps)  # (n, T, 3)
         grid = obs.grid
         rr = self.robot_radius
-        here_static = float(clearance_lookup(grid, pose[None, :2])[0]) - rr
-        c_static = clearance_lookup(grid, traj[..., :2]).min(axis=1) - rr  # (n,)
+        # One lookup for the robot's own position and every rollout state.
+        looked = clearance_lookup(grid, np.concatenate([pose[None, :2], traj[..., :2].reshape(-1, 2)]))
+        here_static = float(looked[0]) - rr
+        c_static = looked[1:].reshape(traj.shape[:2]).min(axis=1) - rr  # (n,)
         m = len(obs.obstacle_radii)
         times = dt_c * np.arange(1, self.steps + 1)
         if m:
