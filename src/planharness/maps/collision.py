@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from planharness._typing import BoolArray, FloatArray, IntArray
-from planharness.maps.grid import OccupancyGrid, snap_to_lines
+from planharness.maps.grid import OccupancyGrid, snap_to_lines, touching_cells
 
 #: Crossings handled per chunk, to bound temporary memory (about 100 bytes each).
 CHUNK_CROSSINGS = 1_000_000
@@ -190,16 +190,8 @@ def _cell(pad: BoolArray, axis: int, along: IntArray, other: IntArray) -> BoolAr
 
 
 def _point_touches_free(pad: BoolArray, p: FloatArray) -> BoolArray:
-    j = np.floor(p[:, 0]).astype(np.intp)
-    i = np.floor(p[:, 1]).astype(np.intp)
-    on_u = p[:, 0] == j
-    on_v = p[:, 1] == i
-    ok = np.zeros(len(p), dtype=bool)
-    for dj, di in ((0, 0), (1, 0), (0, 1), (1, 1)):
-        jj = np.clip(j - dj * on_u, -1, pad.shape[1] - 2)
-        ii = np.clip(i - di * on_v, -1, pad.shape[0] - 2)
-        ok |= ~pad[ii + 1, jj + 1]
-    return ok
+    i, j = touching_cells(p, pad.shape[0] - 2, pad.shape[1] - 2)
+    return np.asarray((~pad[i + 1, j + 1]).any(axis=1), dtype=bool)
 
 
 class ScalarRule:

@@ -155,21 +155,13 @@ class OccupancyGrid:
         (inside an obstacle, or off the map).
         """
         uv = snap_to_lines(self.to_grid_units(points).reshape(-1, 2))
-        pad = self.padded()
-        base_j = np.floor(uv[:, 0]).astype(np.intp)
-        base_i = np.floor(uv[:, 1]).astype(np.intp)
-        on_u = uv[:, 0] == base_j  # on a vertical grid line: the cell to the left holds it too
-        on_v = uv[:, 1] == base_i
-        rows = np.full(len(uv), -1, dtype=np.intp)
-        cols = np.full(len(uv), -1, dtype=np.intp)
-        for dj, di in ((0, 0), (1, 0), (0, 1), (1, 1)):
-            j = base_j - dj * on_u
-            i = base_i - di * on_v
-            jc = np.clip(j, -1, self.width)
-            ic = np.clip(i, -1, self.height)
-            take = (rows < 0) & ~pad[ic + 1, jc + 1] & (j == jc) & (i == ic)
-            rows[take] = i[take]
-            cols[take] = j[take]
+        i, j = touching_cells(uv, self.height, self.width)
+        free = ~self.padded()[i + 1, j + 1]  # (n, 4)
+        first = np.argmax(free, axis=1)  # the floor cell first, then its neighbours
+        n = np.arange(len(uv))
+        found = free[n, first]
+        rows = np.where(found, i[n, first], -1)
+        cols = np.where(found, j[n, first], -1)
         inside = self.in_bounds(points).reshape(-1)
         rows[~inside] = -1
         cols[~inside] = -1
@@ -192,6 +184,25 @@ SNAP_TOLERANCE = 1e-9
 Visibility-graph nodes sit exactly on cell corners; floating-point arithmetic puts crossings
 1e-16 off them. Snapping makes "touches a corner" and "runs along a face" decidable.
 """
+
+
+def touching_cells(uv: FloatArray, height: int, width: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns ``(n, 4)`` of the cells whose closed squares hold each point.
+
+    ``uv (n, 2)`` are snapped grid units. The floor cell comes first; a point on a vertical
+    (horizontal) grid line also touches the cell to its left (below), a corner all four. Entries
+    repeat where a point touches fewer cells; indices are clipped to the padded ring
+    ``[-1, W] x [-1, H]``, so they index :meth:`OccupancyGrid.padded` after ``+ 1``.
+    """
+    base_j = np.floor(uv[:, 0]).astype(np.intp)
+    base_i = np.floor(uv[:, 1]).astype(np.intp)
+    on_u = (uv[:, 0] == base_j)[:, None]
+    on_v = (uv[:, 1] == base_i)[:, None]
+    dj = np.array([0, 1, 0, 1])[None, :]
+    di = np.array([0, 0, 1, 1])[None, :]
+    j = np.clip(base_j[:, None] - dj * on_u, -1, width)
+    i = np.clip(base_i[:, None] - di * on_v, -1, height)
+    return i, j
 
 
 def snap_to_lines(uv: FloatArray) -> FloatArray:

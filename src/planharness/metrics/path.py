@@ -51,13 +51,10 @@ def min_clearance(grid: OccupancyGrid, path: Path, step: float | None = None) ->
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     if len(path) == 0:
         return float("nan")
+    from planharness.planning.polish import densify
+
     step = grid.resolution / 10 if step is None else step
-    seg = np.diff(path, axis=0)
-    lengths = np.linalg.norm(seg, axis=1)
-    counts = np.maximum(np.ceil(lengths / step).astype(int), 1)
-    t = np.concatenate([np.arange(c) / c for c in counts]) if len(counts) else np.zeros(0)
-    owner = np.repeat(np.arange(len(seg)), counts)
-    points = np.vstack([path[owner] + t[:, None] * seg[owner], path[-1:]])
+    points = densify(path, step) if len(path) > 1 else path
     return float(clearance(grid, points).min())
 
 

@@ -14,17 +14,7 @@ from scipy import ndimage
 from planharness._typing import Path
 from planharness.maps.collision import segments_free
 from planharness.maps.grid import OccupancyGrid
-
-
-def _corners_world(grid: OccupancyGrid) -> np.ndarray:
-    from planharness.reference.exact import convex_corners  # core reference geometry
-
-    cached = grid._cache.get("corners_world")
-    if cached is None:
-        uv, _ = convex_corners(grid)
-        cached = grid.to_world(uv)
-        grid._cache["corners_world"] = cached
-    return np.asarray(cached)
+from planharness.reference.exact import convex_corners_world
 
 
 def _nearest_free(grid: OccupancyGrid, points: np.ndarray) -> np.ndarray:
@@ -44,7 +34,7 @@ def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple
     """Repair ``path (k, 2)``; returns the repaired path (or ``None``) and segment tests spent."""
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     nodes = np.vstack([path[:1], _nearest_free(grid, path[1:-1]), path[-1:]])
-    corners = _corners_world(grid)
+    corners = convex_corners_world(grid)
     out = [nodes[0]]
     todo = list(nodes[1:])
     tests = 0

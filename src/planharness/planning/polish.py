@@ -34,15 +34,14 @@ def densify(path: Path, spacing: float) -> Path:
 def polish(grid: OccupancyGrid, path: Path, spacing_cells: float = 0.5,
            corner_radius_cells: float = 1.5) -> tuple[Path, int]:
     """Polish a feasible ``path (k, 2)``; returns the new path and the segment tests spent."""
-    from planharness.reference.exact import convex_corners
+    from planharness.reference.exact import convex_corners_world
 
     path = drop_repeated_nodes(np.asarray(path, dtype=float).reshape(-1, 2))
     if len(path) <= 2:
         return path, 0
     res = grid.resolution
     dense = densify(path, spacing_cells * res)
-    uv, _ = convex_corners(grid)
-    corners = grid.to_world(uv)
+    corners = convex_corners_world(grid)
     if len(corners):
         d = np.linalg.norm(corners[:, None, :] - dense[None], axis=2).min(axis=1)
         corners = corners[d <= (corner_radius_cells + spacing_cells) * res]

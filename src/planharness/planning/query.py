@@ -9,7 +9,7 @@ from scipy import ndimage
 
 from planharness._typing import FloatArray
 from planharness.errors import QueryError
-from planharness.maps.grid import OccupancyGrid
+from planharness.maps.grid import OccupancyGrid, snap_to_lines, touching_cells
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -76,11 +76,8 @@ class PlanningQuery:
 
 
 def _labels_touching(grid: OccupancyGrid, labels: np.ndarray, p: FloatArray) -> set[int]:
-    uv = grid.to_grid_units(p)
-    found = set()
-    for dj in (0.0, -1e-9, 1e-9):
-        for di in (0.0, -1e-9, 1e-9):
-            j, i = int(np.floor(uv[0] + dj)), int(np.floor(uv[1] + di))
-            if 0 <= i < grid.height and 0 <= j < grid.width and labels[i, j] > 0:
-                found.add(int(labels[i, j]))
-    return found
+    """Labels of the free regions whose cells touch point ``p`` (metres)."""
+    i, j = touching_cells(snap_to_lines(grid.to_grid_units(p)[None]), grid.height, grid.width)
+    inside = (i >= 0) & (i < grid.height) & (j >= 0) & (j < grid.width)
+    values = labels[i[inside], j[inside]]
+    return {int(v) for v in values[values > 0]}

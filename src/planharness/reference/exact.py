@@ -73,6 +73,17 @@ def convex_corners(grid: OccupancyGrid) -> tuple[FloatArray, IntArray]:
     return np.stack([c, r], axis=1).astype(float), np.stack([qx, qy], axis=1).astype(np.intp)
 
 
+def convex_corners_world(grid: OccupancyGrid) -> FloatArray:
+    """:func:`convex_corners` in world metres ``(m, 2)``, cached on the grid (repair, polish)."""
+    cached = grid._cache.get("corners_world")
+    if cached is None:
+        uv, _ = convex_corners(grid)
+        cached = grid.to_world(uv)
+        cached.setflags(write=False)
+        grid._cache["corners_world"] = cached
+    return np.asarray(cached)
+
+
 def _tangent_at(corner: FloatArray, quadrant: IntArray, other: FloatArray) -> BoolArray:
     """Whether the segment ``other -> corner`` extended past ``corner`` misses its occupied cell."""
     e = corner - other

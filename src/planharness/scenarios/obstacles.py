@@ -56,18 +56,22 @@ class ObstacleField:
     positions: FloatArray = field(init=False)
     velocities: FloatArray = field(init=False)
     radii: FloatArray = field(init=False)
+    _special: list[int] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.positions = np.array([o.position for o in self.obstacles], dtype=float).reshape(-1, 2)
         self.velocities = np.array([o.velocity for o in self.obstacles], dtype=float).reshape(-1, 2)
         self.radii = np.array([o.radius for o in self.obstacles], dtype=float).reshape(-1)
+        self._special = [i for i, o in enumerate(self.obstacles) if o.mode != "constant"]
 
     def advance(self, dt: float) -> None:
         """Move every disc by ``dt`` seconds."""
         if not len(self.obstacles):
             return
         new = self.positions + self.velocities * dt
-        for i, ob in enumerate(self.obstacles):
+        # Constant-velocity discs are done in the line above; only patrol and bounce need a rule.
+        for i in self._special:
+            ob = self.obstacles[i]
             if ob.mode == "patrol" and ob.to is not None:
                 a, b = np.asarray(ob.position), np.asarray(ob.to)
                 ab = b - a

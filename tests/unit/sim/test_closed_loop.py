@@ -157,3 +157,19 @@ def test_bad_scenarios_are_one_line(tmp_path: Path, text: str, needle: str) -> N
     with pytest.raises(UserError) as info:
         load_scenario(tmp_path / "bad.toml")
     assert needle in str(info.value) and "bad.toml" in str(info.value) and "\n" not in str(info.value)
+
+
+def test_patrolling_and_bouncing_discs_stay_on_their_course() -> None:
+    from planharness.scenarios.obstacles import MovingObstacle, ObstacleField
+
+    grid = load_map("paper/dynamic-sparse")
+    field = ObstacleField((MovingObstacle((2.0, 2.0), (1.0, 0.0), 0.3, "patrol", to=(4.0, 2.0)),
+                           MovingObstacle((1.0, 10.0), (-1.0, 0.5), 0.5, "bounce"),
+                           MovingObstacle((5.0, 5.0), (0.1, 0.0), 0.5)), grid)
+    xs, inside = [], []
+    for _ in range(200):
+        field.advance(0.1)
+        xs.append(field.positions[0, 0])
+        inside.append(0.0 <= field.positions[1, 0] <= 20.0 and 0.0 <= field.positions[1, 1] <= 20.0)
+    assert 1.8 <= min(xs) and max(xs) <= 4.2 and all(inside)
+    np.testing.assert_allclose(field.positions[2], [7.0, 5.0])  # constant: 20 s at 0.1 m/s
