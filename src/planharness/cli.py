@@ -72,6 +72,33 @@ def build_parser() -> argparse.ArgumentParser:
     p_sim.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
     p_sim.add_argument("--gif", type=Path, default=None, metavar="FILE.gif")
 
+    p_val = sub.add_parser("validate", help="check a suite and print what would run")
+    p_val.add_argument("suite", type=Path, help="a suite file (.toml)")
+    p_val.add_argument("--json", action="store_true")
+
+    p_run = sub.add_parser("run", help="run a suite, store results, write the report")
+    p_run.add_argument("suite", type=Path, help="a suite file (.toml)")
+    p_run.add_argument("--out", type=Path, default=None, metavar="DIR",
+                       help="output folder (default: reports/<suite name>/)")
+    p_run.add_argument("-j", "--jobs", type=int, default=None, metavar="N",
+                       help="worker processes (default: the number of CPUs)")
+    p_run.add_argument("--executor", default="process", help="process (default) or dask")
+    p_run.add_argument("--scheduler", default=None, metavar="ADDR",
+                       help="an existing dask scheduler (tcp://host:8786); implies --executor dask")
+    p_run.add_argument("--fresh", action="store_true",
+                       help="start a new database (the old one is kept as results-<time>.sqlite)")
+    p_run.add_argument("--no-report", action="store_true", help="do not write the report")
+    p_run.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    p_rep = sub.add_parser("report", help="write report.md/html, figures and tables from results")
+    p_rep.add_argument("dir", type=Path, help="an output folder of harness run")
+
+    p_exp = sub.add_parser("export", help="export the results tables")
+    p_exp.add_argument("dir", type=Path, help="an output folder of harness run")
+    p_exp.add_argument("--format", choices=("csv", "parquet"), default="csv")
+    p_exp.add_argument("--to", type=Path, default=None, metavar="DIR",
+                       help="where to write (default: DIR/export/)")
+
     p_read = sub.add_parser("readings", help="every SPEC Reading the code implements")
     p_read.add_argument("--json", action="store_true")
     return parser
@@ -81,7 +108,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         handler = {"list": cmd_list, "plan": cmd_plan, "simulate": cmd_simulate,
-                   "readings": cmd_readings}[args.command]
+                   "validate": cmd_validate, "run": cmd_run, "report": cmd_report,
+                   "export": cmd_export, "readings": cmd_readings}[args.command]
         return handler(args)
     except UserError as exc:
         print(f"harness: error: {exc}", file=sys.stderr)
@@ -325,6 +353,79 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
         table.add_row("global length", f"{data['global']['length']}")
         Console().print(table)
+    return 0
+
+
+# -- suites ---------------------------------------------------------------------------------------
+def cmd_validate(args: argparse.Namespace) -> int:
+    from planharness.plugins import load_registry
+    from planharness.suites.expand import counts, expand
+    from planharness.suites.load import load_suite
+
+    suite = load_suite(args.suite, load_registry())
+    runs = expand(suite)
+    table = counts(runs)
+    if args.json:
+        print(json.dumps({"suite": suite.name, "runs": len(runs), "repetitions": suite.repetitions,
+                          "counts": [{"scenario": s, "kind": k, "planner": p, "runs": n}
+                                     for (s, k, p), n in table.items()]}))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    out = Table(title=f"{suite.name}: {len(runs)} runs ({suite.repetitions} repetitions, "
+                      f"seed {suite.seed})", title_justify="left")
+    for col in ("scenario", "kind", "planner", "runs"):
+        out.add_column(col)
+    for (s, k, p), n in table.items():
+        out.add_row(s, k, p, str(n))
+    Console().print(out)
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    import os
+
+    from planharness.plugins import load_registry
+    from planharness.report.build import build_report
+    from planharness.runner.drive import run_suite
+    from planharness.suites.load import load_suite
+
+    registry = load_registry()
+    suite = load_suite(args.suite, registry)
+    executor = "dask" if args.scheduler else args.executor
+    workers = args.jobs if args.jobs is not None else max(1, os.cpu_count() or 1)
+    if workers < 1:
+        raise ConfigError(f"-j {workers}: the number of workers must be >= 1")
+    out = args.out if args.out is not None else Path("reports") / suite.name
+    summary = run_suite(suite, registry, out, executor=executor, workers=workers,
+                        scheduler=args.scheduler, fresh=args.fresh,
+                        show_progress=not args.quiet)
+    print(f"{suite.name}: {summary.planned} runs planned, {summary.skipped} already stored, "
+          f"{summary.done} run now ({summary.failed} failed) in {summary.wall_s:.1f} s; "
+          f"results in {out / 'results.sqlite'}")
+    for reason in summary.lost_reasons[:10]:
+        print(f"harness: not stored, will be retried: {reason}", file=sys.stderr)
+    if not args.no_report:
+        files = build_report(out)
+        print(f"report: {files[0]} and {files[1]}")
+    return 0 if not summary.lost else 1
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from planharness.report.build import build_report
+
+    files = build_report(args.dir)
+    print(f"report: {files[0]} and {files[1]}")
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from planharness.results.export import export
+
+    files = export(args.dir, args.format, args.to)
+    for f in files:
+        print(f)
     return 0
 
 

@@ -172,6 +172,11 @@ class OccupancyGrid:
         return OccupancyGrid(occ=occ, resolution=self.resolution, origin=self.origin,
                              name=self.name if name is None else name, unknown=self.unknown)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickles (runs sent to workers) carry the map, never the derived caches: a visibility
+        # graph can be megabytes, and each worker rebuilds what it needs once.
+        return (OccupancyGrid, (self.occ, self.resolution, self.origin, self.name, self.unknown))
+
     def __repr__(self) -> str:
         return (f"OccupancyGrid(name={self.name!r}, shape={self.shape}, "
                 f"resolution={self.resolution}, origin={tuple(map(float, self.origin))}, "

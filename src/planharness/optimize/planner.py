@@ -86,8 +86,12 @@ class SearchOptions:
             raise ValueError(f"repair_every must be >= 0, got {config.repair_every}")
 
 
-def planner_config(algorithm_config: type[Any], name: str) -> type[Any]:
-    """A frozen dataclass with the algorithm's fields followed by :class:`SearchOptions`."""
+def planner_config(algorithm_config: type[Any], name: str, module: str) -> type[Any]:
+    """A frozen dataclass with the algorithm's fields followed by :class:`SearchOptions`.
+
+    Assign the result to ``name`` in ``module`` (pass ``__name__``): pickle finds the class by
+    that name, and runs are pickled to reach worker processes.
+    """
     hints = typing.get_type_hints(SearchOptions)  # real types, not postponed strings
     extra = [(f.name, hints[f.name], field(default=f.default, metadata=f.metadata))
              for f in dataclasses.fields(SearchOptions)]
@@ -98,7 +102,7 @@ def planner_config(algorithm_config: type[Any], name: str) -> type[Any]:
 
     cls = dataclasses.make_dataclass(name, extra, bases=(algorithm_config,), frozen=True,
                                      namespace={"__post_init__": post_init,
-                                                "__module__": algorithm_config.__module__})
+                                                "__module__": module})
     cls.__doc__ = (algorithm_config.__doc__ or "") + "\n\nPlus the path-search options."
     return cls
 

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from planharness import hookimpl
-from planharness.runner.executors import PROCESS, ExecutorFactory
+from planharness.runner.executors import DASK, PROCESS, ExecutorFactory
 
 
 @hookimpl
 def planharness_register_executors() -> list[ExecutorFactory]:
-    return [PROCESS]
+    return [PROCESS, DASK]

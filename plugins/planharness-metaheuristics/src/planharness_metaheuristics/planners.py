@@ -14,10 +14,10 @@ from planharness_metaheuristics.dbo import DBOConfig, DBOOptimizer, IDBOConfig
 from planharness_metaheuristics.gwo import GWOConfig, GWOOptimizer
 from planharness_metaheuristics.ssa import SSAConfig, SSAOptimizer
 
-DBOPlannerConfig = planner_config(DBOConfig, "DBOPlannerConfig")
-IDBOPlannerConfig = planner_config(IDBOConfig, "IDBOPlannerConfig")
-SSAPlannerConfig = planner_config(SSAConfig, "SSAPlannerConfig")
-GWOPlannerConfig = planner_config(GWOConfig, "GWOPlannerConfig")
+DBOPlannerConfig = planner_config(DBOConfig, "DBOPlannerConfig", __name__)
+IDBOPlannerConfig = planner_config(IDBOConfig, "IDBOPlannerConfig", __name__)
+SSAPlannerConfig = planner_config(SSAConfig, "SSAPlannerConfig", __name__)
+GWOPlannerConfig = planner_config(GWOConfig, "GWOPlannerConfig", __name__)
 
 
 class DBO(MetaheuristicPlanner):

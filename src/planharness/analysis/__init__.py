@@ -1,0 +1,1 @@
+"""Analysis: pure pandas in, DataFrame out (aggregates, paired tests, effect sizes, ranks)."""

@@ -1,0 +1,1 @@
+"""Results: the SQLite store written by the driver, provenance, and export."""

@@ -1,0 +1,53 @@
+"""Provenance stored with every campaign: versions, plugins, suite hash, Python, numpy, machine."""
+
+from __future__ import annotations
+
+import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from planharness.registry import PluginRegistry
+
+
+def _git_commit(where: Path) -> str | None:
+    try:
+        out = subprocess.run(["git", "-C", str(where), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=5, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
+
+
+def provenance(registry: PluginRegistry, suite_path: Path, suite_sha256: str, executor: str,
+               workers: int) -> dict[str, Any]:
+    """Everything a reader needs to know where the numbers came from."""
+    import scipy
+
+    from planharness import __version__
+
+    pm = registry.pluginmanager
+    plugins = {name: {"distribution": dist, "version": version}
+               for name, (dist, version) in sorted(getattr(pm, "distributions", {}).items())}
+    return {
+        "planharness": __version__,
+        "plugins": plugins,
+        "planners": {e.id: f"{e.distribution} {e.version}" for e in registry.planners},
+        "suite": {"path": str(suite_path), "sha256": suite_sha256,
+                  "git_commit": _git_commit(suite_path.parent)},
+        "python": sys.version.split()[0],
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "processor": platform.processor(),
+        "cpu_count": os.cpu_count(),
+        "hostname": platform.node(),
+        "executor": executor,
+        "workers": workers,
+        "note": "parallel runs share the CPU: compare timing columns only within one campaign",
+    }

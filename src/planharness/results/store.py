@@ -1,0 +1,244 @@
+"""The results database: SQLite in WAL mode at ``<out>/results.sqlite``, written only by the
+driver process, one transaction per finished run (docs/results.md documents the schema).
+
+A run whose key is stored is skipped by the next ``harness run``, so an interrupted suite resumes
+and loses nothing; ``planned`` holds the keys of the suite's current expansion, which is what
+reports read (runs of an older version of the suite stay stored but are not reported).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import sqlite3
+import time
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from planharness.errors import UserError
+from planharness.runner.runspec import RunRecord, RunSpec, canonical, planner_description
+from planharness.scenarios.scenario import Scenario
+
+SCHEMA_VERSION = 1
+DB_NAME = "results.sqlite"
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS campaigns (
+    id INTEGER PRIMARY KEY, started_at REAL NOT NULL, finished_at REAL, suite TEXT NOT NULL,
+    suite_path TEXT, suite_sha256 TEXT, suite_text TEXT, provenance TEXT, executor TEXT,
+    workers INTEGER, runs_planned INTEGER, runs_skipped INTEGER, runs_done INTEGER,
+    runs_failed INTEGER, interrupted INTEGER DEFAULT 0);
+CREATE TABLE IF NOT EXISTS scenarios (
+    scenario TEXT PRIMARY KEY, map_name TEXT, height INTEGER, width INTEGER, resolution REAL,
+    origin_x REAL, origin_y REAL, occ BLOB, start_x REAL, start_y REAL, goal_x REAL, goal_y REAL,
+    robot_radius REAL, optimum REAL, definition TEXT);
+CREATE TABLE IF NOT EXISTS columns (
+    name TEXT PRIMARY KEY, unit TEXT, better TEXT, description TEXT);
+CREATE TABLE IF NOT EXISTS planned (run_key TEXT PRIMARY KEY, position INTEGER);
+CREATE TABLE IF NOT EXISTS runs (
+    run_key TEXT PRIMARY KEY, campaign INTEGER, suite TEXT, kind TEXT, scenario TEXT,
+    planner TEXT, global_id TEXT, global_plugin TEXT, local_id TEXT, local_plugin TEXT,
+    repetition INTEGER, seed INTEGER, status TEXT, reason TEXT, plan_status TEXT,
+    termination TEXT, message TEXT, params TEXT, obstacles TEXT, worker TEXT, started_at REAL,
+    stored_at REAL);
+CREATE TABLE IF NOT EXISTS run_values (
+    run_key TEXT NOT NULL, name TEXT NOT NULL, value REAL, PRIMARY KEY (run_key, name))
+    WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS convergence (
+    run_key TEXT NOT NULL, iteration INTEGER NOT NULL, evaluations INTEGER, best_cost REAL,
+    best_feasible_length REAL, PRIMARY KEY (run_key, iteration)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS arrays (
+    run_key TEXT NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY (run_key, name))
+    WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS steps (
+    run_key TEXT NOT NULL, step INTEGER NOT NULL, t REAL, x REAL, y REAL, theta REAL, v REAL,
+    w REAL, clearance_static REAL, clearance_moving REAL, plan_s REAL,
+    PRIMARY KEY (run_key, step)) WITHOUT ROWID;
+"""
+
+STEP_COLUMNS = ("t", "x", "y", "theta", "v", "w", "clearance_static", "clearance_moving",
+                "plan_s")
+
+
+def _blob(array: np.ndarray) -> bytes:
+    buf = io.BytesIO()
+    np.save(buf, np.ascontiguousarray(array), allow_pickle=False)
+    return buf.getvalue()
+
+
+def unblob(data: bytes) -> np.ndarray:
+    """An array stored in ``arrays.data`` or ``scenarios.occ`` (``.npy`` bytes)."""
+    return np.asarray(np.load(io.BytesIO(data), allow_pickle=False))
+
+
+def _real(x: Any) -> float | None:
+    if x is None:
+        return None
+    x = float(x)
+    return None if np.isnan(x) else x
+
+
+class ResultStore:
+    """One SQLite database; use as a context manager or call :meth:`close`."""
+
+    def __init__(self, path: str | Path, *, create: bool = True) -> None:
+        self.path = Path(path)
+        if not create and not self.path.exists():
+            raise UserError(f"{self.path}: no results database here (run `harness run` first)")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self.conn = sqlite3.connect(self.path, timeout=30.0)
+            self.conn.execute("PRAGMA journal_mode=WAL")
+            self.conn.execute("PRAGMA synchronous=NORMAL")
+            version = self._version()
+            if version is not None and version != SCHEMA_VERSION:
+                raise UserError(f"{self.path}: results schema version {version}; this planharness "
+                                f"reads version {SCHEMA_VERSION}")
+            with self.conn:
+                self.conn.executescript(SCHEMA)
+                self.conn.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
+                                  (str(SCHEMA_VERSION),))
+        except sqlite3.DatabaseError as exc:
+            raise UserError(f"{self.path}: not a planharness results database ({exc})") from None
+
+    def _version(self) -> int | None:
+        try:
+            row = self.conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
+        except sqlite3.OperationalError:
+            return None
+        return int(row[0]) if row else None
+
+    def __enter__(self) -> ResultStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self.conn.close()
+
+    # -- writing (driver only) -------------------------------------------------------------
+    def begin_campaign(self, *, suite: str, suite_path: str, suite_sha256: str, suite_text: str,
+                       provenance: dict[str, Any], executor: str, workers: int) -> int:
+        with self.conn:
+            cur = self.conn.execute(
+                "INSERT INTO campaigns (started_at, suite, suite_path, suite_sha256, suite_text, "
+                "provenance, executor, workers) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                (time.time(), suite, suite_path, suite_sha256, suite_text,
+                 json.dumps(provenance), executor, workers))
+        return int(cur.lastrowid or 0)
+
+    def end_campaign(self, campaign: int, *, planned: int, skipped: int, done: int, failed: int,
+                     interrupted: bool = False) -> None:
+        with self.conn:
+            self.conn.execute(
+                "UPDATE campaigns SET finished_at=?, runs_planned=?, runs_skipped=?, runs_done=?, "
+                "runs_failed=?, interrupted=? WHERE id=?",
+                (time.time(), planned, skipped, done, failed, int(interrupted), campaign))
+
+    def set_plan(self, runs: Iterable[RunSpec]) -> None:
+        """Record the suite's current expansion (what reports show)."""
+        with self.conn:
+            self.conn.execute("DELETE FROM planned")
+            self.conn.executemany("INSERT INTO planned VALUES (?, ?)",
+                                  ((r.run_key, n) for n, r in enumerate(runs)))
+
+    def put_scenario(self, scenario: Scenario, optimum: float | None) -> None:
+        from planharness.runner.runspec import scenario_description
+
+        g = scenario.grid
+        with self.conn:
+            self.conn.execute(
+                "INSERT OR REPLACE INTO scenarios VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                "?, ?)",
+                (scenario.id, g.name, g.height, g.width, g.resolution, float(g.origin[0]),
+                 float(g.origin[1]), _blob(g.occ), float(scenario.start[0]),
+                 float(scenario.start[1]), float(scenario.goal[0]), float(scenario.goal[1]),
+                 scenario.robot.radius, _real(optimum),
+                 json.dumps(scenario_description(scenario))))
+
+    def put_columns(self, columns: Iterable[tuple[str, str, str, str]]) -> None:
+        with self.conn:
+            self.conn.executemany("INSERT OR REPLACE INTO columns VALUES (?, ?, ?, ?)", columns)
+
+    def put(self, spec: RunSpec, record: RunRecord, campaign: int) -> None:
+        """Store one finished run, all of it or nothing (one transaction)."""
+        params = {"global": planner_description(spec.global_planner),
+                  "local": planner_description(spec.local_planner)}
+        loc = spec.local_planner
+        key = spec.run_key
+        with self.conn:
+            self.conn.execute(
+                "INSERT OR REPLACE INTO runs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                "?, ?, ?, ?, ?, ?)",
+                (key, campaign, spec.suite, spec.kind, spec.scenario.id, spec.planner,
+                 spec.global_planner.id, spec.global_planner.plugin,
+                 loc.id if loc else None, loc.plugin if loc else None, spec.repetition, spec.seed,
+                 record.status, record.reason, record.text.get("plan_status"),
+                 record.text.get("termination"), record.text.get("message", ""),
+                 json.dumps(canonical(params)), json.dumps(record.obstacles), record.worker,
+                 record.started_at, time.time()))
+            self.conn.executemany("INSERT OR REPLACE INTO run_values VALUES (?, ?, ?)",
+                                  ((key, k, _real(v)) for k, v in sorted(record.values.items())))
+            if len(record.history):
+                self.conn.executemany(
+                    "INSERT OR REPLACE INTO convergence VALUES (?, ?, ?, ?, ?)",
+                    ((key, int(r[0]), int(r[1]), _real(r[2]), _real(r[3]))
+                     for r in record.history))
+            self.conn.executemany("INSERT OR REPLACE INTO arrays VALUES (?, ?, ?)",
+                                  ((key, name, _blob(a)) for name, a in record.arrays.items()))
+            if record.steps:
+                cols = [np.asarray(record.steps[c], dtype=float) for c in STEP_COLUMNS]
+                self.conn.executemany(
+                    "INSERT OR REPLACE INTO steps VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    ((key, n, *(_real(c[n]) for c in cols)) for n in range(len(cols[0]))))
+
+    # -- reading ---------------------------------------------------------------------------
+    def stored_keys(self) -> set[str]:
+        return {r[0] for r in self.conn.execute("SELECT run_key FROM runs")}
+
+    def _frame(self, sql: str, params: tuple[Any, ...] = ()) -> pd.DataFrame:
+        return pd.read_sql_query(sql, self.conn, params=params)
+
+    def runs(self, *, planned_only: bool = True) -> pd.DataFrame:
+        """The tidy frame: one row per run, identifiers, status and every value as a column."""
+        where = "WHERE r.run_key IN (SELECT run_key FROM planned)" if planned_only else ""
+        runs = self._frame(f"SELECT r.* FROM runs r {where} ORDER BY r.kind, r.scenario, "
+                           f"r.planner, r.repetition")
+        values = self._frame(f"SELECT v.run_key, v.name, v.value FROM run_values v "
+                             f"JOIN runs r ON r.run_key = v.run_key {where}")
+        if len(values):
+            wide = values.pivot(index="run_key", columns="name", values="value")
+            runs = runs.merge(wide, left_on="run_key", right_index=True, how="left")
+        return runs
+
+    def convergence(self) -> pd.DataFrame:
+        return self._frame(
+            "SELECT r.kind, r.scenario, r.planner, r.repetition, c.* FROM convergence c "
+            "JOIN runs r ON r.run_key = c.run_key "
+            "WHERE r.run_key IN (SELECT run_key FROM planned) ORDER BY c.run_key, c.iteration")
+
+    def steps(self) -> pd.DataFrame:
+        return self._frame(
+            "SELECT r.scenario, r.planner, r.repetition, s.* FROM steps s "
+            "JOIN runs r ON r.run_key = s.run_key "
+            "WHERE r.run_key IN (SELECT run_key FROM planned) ORDER BY s.run_key, s.step")
+
+    def scenarios(self) -> pd.DataFrame:
+        return self._frame("SELECT * FROM scenarios ORDER BY scenario")
+
+    def columns(self) -> pd.DataFrame:
+        return self._frame("SELECT * FROM columns ORDER BY name")
+
+    def campaigns(self) -> pd.DataFrame:
+        return self._frame("SELECT * FROM campaigns ORDER BY id")
+
+    def array(self, run_key: str, name: str) -> np.ndarray | None:
+        row = self.conn.execute("SELECT data FROM arrays WHERE run_key=? AND name=?",
+                                (run_key, name)).fetchone()
+        return unblob(row[0]) if row else None

@@ -1,0 +1,121 @@
+"""What one run is (:class:`RunSpec`, picklable, sent to a worker) and what it produced
+(:class:`RunRecord`, sent back to the driver, which alone writes the store)."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from planharness.scenarios.scenario import Scenario
+from planharness.suites.schema import PlannerRef, RunKind
+
+
+@dataclass(frozen=True, slots=True)
+class RunSpec:
+    """One run: a global planner alone (``kind="plan"``) or a pipeline, on one scenario and seed.
+
+    ``planner`` is the row's name in results: the planner instance id, or the pipeline id.
+    """
+
+    run_key: str
+    suite: str
+    seed: int
+    kind: RunKind
+    scenario: Scenario
+    planner: str
+    global_planner: PlannerRef
+    local_planner: PlannerRef | None
+    repetition: int
+    timeout_s: float
+    metrics: tuple[str, ...] | None = None
+    optimum: float | None = None
+
+
+@dataclass(slots=True)
+class RunRecord:
+    """The outcome of one run, flat enough for the store.
+
+    Attributes
+    ----------
+    status : {"ok", "failed"}
+        ``failed`` when the harness could not get a result it trusts: the planner raised,
+        returned an invalid path, ran past its budget or the suite's timeout. A planner that
+        honestly finds no path is ``ok`` with ``feasible = 0``.
+    reason : str
+        Why it failed (empty when ok).
+    values : dict of str to float or None
+        Numeric columns (:mod:`planharness.results.columns`); booleans as 0/1.
+    text : dict of str to str
+        Categorical columns: ``plan_status``, ``termination``, ``message``.
+    arrays : dict of str to ndarray
+        ``raw_path (k, 2)``, ``path (k, 2)``; for pipelines also ``trajectory (T, 3)`` and
+        ``obstacle_tracks (T, m, 2)``.
+    history : (t, 4) float
+        Convergence rows: iteration, evaluations, best cost, best feasible length.
+    steps : dict of str to (T,) ndarray
+        Per-step episode log (pipelines).
+    obstacles : list of dict
+        This seed's realised moving obstacles.
+    """
+
+    run_key: str
+    status: str = "ok"
+    reason: str = ""
+    values: dict[str, float | None] = field(default_factory=dict)
+    text: dict[str, str] = field(default_factory=dict)
+    arrays: dict[str, np.ndarray] = field(default_factory=dict)
+    history: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    steps: dict[str, np.ndarray] = field(default_factory=dict)
+    obstacles: list[dict[str, Any]] = field(default_factory=list)
+    worker: str = ""
+    started_at: float = 0.0
+
+
+def canonical(value: Any) -> Any:
+    """A JSON-ready form of configs and budgets: dataclasses as dicts, tuples as lists."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)
+                if f.init}
+    if isinstance(value, dict):
+        return {str(k): canonical(v) for k, v in sorted(value.items())}
+    if isinstance(value, list | tuple):
+        return [canonical(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, float | int | str | bool) or value is None:
+        return value
+    return repr(value)
+
+
+def planner_description(ref: PlannerRef | None) -> dict[str, Any] | None:
+    """Everything about a planner instance that changes its results (hashed into run keys)."""
+    if ref is None:
+        return None
+    out: dict[str, Any] = {"id": ref.id, "plugin": ref.plugin, "config": canonical(ref.config)}
+    if ref.kind == "global":
+        out["budget"] = canonical(ref.budget)
+        out["postprocess"] = list(ref.postprocess)
+    return out
+
+
+def scenario_description(scenario: Scenario) -> dict[str, Any]:
+    """A scenario's identity: its map's digest and every setting (not its file path)."""
+    skip = {"grid", "source", "description", "id"}
+    return {"id": scenario.id, "map": scenario.grid.digest(),
+            **{f.name: canonical(getattr(scenario, f.name))
+               for f in dataclasses.fields(scenario) if f.name not in skip}}
+
+
+def run_key(suite: str, seed: int, kind: str, scenario: Scenario, planner: str,
+            global_ref: PlannerRef, local_ref: PlannerRef | None, repetition: int) -> str:
+    """A stable 20-hex-digit key: the same run in any session, on any machine, any executor."""
+    body = {"suite": suite, "seed": seed, "kind": kind, "scenario": scenario_description(scenario),
+            "planner": planner, "global": planner_description(global_ref),
+            "local": planner_description(local_ref), "repetition": repetition}
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:20]

@@ -1,0 +1,41 @@
+"""Suite -> runs: scenarios × (global planners ∪ pipelines) × repetitions, with stable keys.
+
+The order is deterministic (scenario, then planner, then repetition) but nothing depends on it:
+seeds come from names and repetition numbers (DESIGN.md), never from the position in the list.
+"""
+
+from __future__ import annotations
+
+from planharness.runner.runspec import RunSpec, run_key
+from planharness.suites.schema import PlannerRef, SuiteSpec
+
+
+def expand(suite: SuiteSpec, optima: dict[str, float] | None = None) -> list[RunSpec]:
+    """Every run of ``suite``; ``optima`` maps scenario ids to the exact optimum (for ratios)."""
+    optima = optima or {}
+    runs: list[RunSpec] = []
+    for sid, scenario in suite.scenarios.items():
+        units: list[tuple[str, str, PlannerRef, PlannerRef | None]] = [
+            ("plan", ref.id, ref, None) for ref in suite.planners.values()
+                 if ref.kind == "global" and sid in ref.scenarios]
+        units += [("pipeline", p.id, p.global_planner, p.local_planner)
+                  for p in suite.pipelines.values() if sid in p.scenarios]
+        for kind, name, g, loc in units:
+            for rep in range(suite.repetitions):
+                key = run_key(suite.name, suite.seed, kind, scenario, name, g, loc, rep)
+                runs.append(RunSpec(run_key=key, suite=suite.name, seed=suite.seed,
+                                    kind=kind,  # type: ignore[arg-type]
+                                    scenario=scenario, planner=name, global_planner=g,
+                                    local_planner=loc, repetition=rep,
+                                    timeout_s=suite.timeout_s, metrics=suite.metrics,
+                                    optimum=optima.get(sid)))
+    return runs
+
+
+def counts(runs: list[RunSpec]) -> dict[tuple[str, str, str], int]:
+    """Runs per (scenario, kind, planner), for ``harness validate``."""
+    out: dict[tuple[str, str, str], int] = {}
+    for r in runs:
+        k = (r.scenario.id, r.kind, r.planner)
+        out[k] = out.get(k, 0) + 1
+    return out

@@ -1,0 +1,109 @@
+"""The validated form of a suite: frozen value objects, built by :mod:`planharness.suites.load`.
+
+A suite crosses scenarios with *planner runs* (a global planner alone: ``kind = "plan"``) and
+*pipeline runs* (a global and a local planner in the closed loop: ``kind = "pipeline"``), over
+``repetitions`` seeds. Everything here is already checked: plugin ids exist, parameters build
+their ``Config``, budgets are valid, every scenario's start and goal are free and connected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from planharness.planning.budget import Budget
+from planharness.scenarios.scenario import Scenario
+
+RunKind = Literal["plan", "pipeline"]
+
+
+@dataclass(frozen=True, slots=True)
+class PlannerRef:
+    """A named planner instance of a suite: a registered plugin with parameters.
+
+    ``params`` are the values the suite wrote; ``config`` is the built ``Config`` (defaults
+    filled in), which is what run keys hash, so a changed default reruns honestly.
+    """
+
+    id: str
+    plugin: str
+    kind: Literal["global", "local"]
+    params: dict[str, Any]
+    config: Any
+    budget: Budget = field(default_factory=Budget)
+    postprocess: tuple[str, ...] = ("prune",)
+    scenarios: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class PipelineRef:
+    """A dual-layer pipeline: a global planner's post-processed path feeds a local planner."""
+
+    id: str
+    global_planner: PlannerRef
+    local_planner: PlannerRef
+    scenarios: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class PaperValue:
+    """A figure the paper reports, for the reproduction table (``[[report.paper]]``)."""
+
+    table: str
+    scenario: str
+    planner: str
+    metric: str
+    value: float
+
+
+@dataclass(frozen=True, slots=True)
+class Claim:
+    """A relative change the paper claims, ``planner`` against ``versus`` (``[[report.claim]]``).
+
+    ``change`` is a fraction: ``-0.065`` is "6.5 % shorter".
+    """
+
+    name: str
+    metric: str
+    planner: str
+    versus: str
+    scenarios: tuple[str, ...]
+    change: float
+
+
+#: Metrics a report shows when the suite does not say.
+DEFAULT_METRICS = ("length", "turns", "planning_time_s")
+DEFAULT_PIPELINE_METRICS = ("length", "time_s", "time_steps", "turns", "min_clearance")
+
+
+@dataclass(frozen=True, slots=True)
+class ReportSpec:
+    """How the report compares: reference planners, significance level, metrics shown."""
+
+    reference: str | None = None
+    pipeline_reference: str | None = None
+    alpha: float = 0.05
+    metrics: tuple[str, ...] = DEFAULT_METRICS
+    pipeline_metrics: tuple[str, ...] = DEFAULT_PIPELINE_METRICS
+    optimum: bool = True
+    paper: tuple[PaperValue, ...] = ()
+    claims: tuple[Claim, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class SuiteSpec:
+    """A whole validated suite."""
+
+    name: str
+    path: Path
+    sha256: str
+    seed: int
+    repetitions: int
+    scenarios: dict[str, Scenario]
+    planners: dict[str, PlannerRef]
+    pipelines: dict[str, PipelineRef]
+    report: ReportSpec = field(default_factory=ReportSpec)
+    description: str = ""
+    timeout_s: float = 600.0
+    metrics: tuple[str, ...] | None = None
