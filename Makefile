@@ -7,7 +7,7 @@ PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed
 PLUGINS := $(wildcard plugins/*/pyproject.toml)
 
-.PHONY: setup run test test-slow bench lint clean
+.PHONY: setup run ablation demo test test-slow bench lint clean
 
 $(STAMP): pyproject.toml $(PLUGINS)
 	$(PYTHON) -m venv $(VENV)
@@ -17,15 +17,19 @@ $(STAMP): pyproject.toml $(PLUGINS)
 
 setup: $(STAMP)
 
-# The main job. Until the suites issue lands this is a demo: the exact any-angle optimum, A* and
-# IDBO on the dense paper map, and IDBO + IDWA through three moving discs, each written as a
-# picture under reports/demo/.
+# The main job: the paper reproduced (suites/paper.toml, 390 runs, about 1.5 min on 2 cores) into
+# reports/paper/ (results.sqlite, report.md, report.html, figures/, tables/).
 run: setup
-	$(VENV)/bin/harness list
+	$(VENV)/bin/harness run suites/paper.toml
+
+# Each IDBO and IDWA component switched off alone (800 runs, about 4 min on 2 cores).
+ablation: setup
+	$(VENV)/bin/harness run suites/ablation.toml
+
+# Single plans and one closed-loop episode as pictures under reports/demo/.
+demo: setup
 	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
 		--planner exact --plot reports/demo/exact.png
-	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
-		--planner astar --plot reports/demo/astar.png
 	$(VENV)/bin/harness plan paper/static-dense --start 0.5 0.5 --goal 19.5 19.5 \
 		--planner idbo --postprocess prune,polish --plot reports/demo/idbo.png
 	$(VENV)/bin/harness simulate paper/dynamic-multi --global idbo --local idwa \

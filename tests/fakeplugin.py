@@ -60,3 +60,54 @@ def write_dist(root: Path, dist: str, module: str, source: str, version: str = "
 def write_plugin(root: Path, dist: str, module: str, planner_id: str, version: str = "0.1") -> Path:
     """A third-party distribution registering the test planner ``Straight`` as ``planner_id``."""
     return write_dist(root, dist, module, PLANNER_MODULE.replace("{planner_id}", planner_id), version)
+
+
+FAULTY_MODULE = '''
+import time
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from planharness import hookimpl
+from planharness.planning import PlannerSpecs, PlanResult, PlanStatus
+
+
+@dataclass(frozen=True, slots=True)
+class FaultConfig:
+    fault: str = "raise"   # raise | invalid | over-budget | hang | ok
+
+
+class Faulty:
+    """Third-party planner that misbehaves on purpose (tests of run isolation)."""
+
+    id: ClassVar[str] = "faulty"
+    specs: ClassVar[PlannerSpecs] = PlannerSpecs(kind="global", stochastic=False)
+    Config: ClassVar[type] = FaultConfig
+
+    def __init__(self, config):
+        self.config = config
+
+    def plan(self, query, budget, rng):
+        fault = self.config.fault
+        straight = np.stack([query.start, query.goal])
+        if fault == "raise":
+            raise RuntimeError("deliberate failure inside the planner")
+        if fault == "invalid":   # claims a solution straight through the obstacles
+            return PlanResult(PlanStatus.EXACT_SOLUTION, path=straight, n_iterations=1)
+        if fault == "over-budget":
+            return PlanResult(PlanStatus.TIMEOUT, n_iterations=10 * (budget.max_iterations or 1))
+        if fault == "hang":
+            time.sleep(60)
+        return PlanResult(PlanStatus.TIMEOUT, n_iterations=1)
+
+
+@hookimpl
+def planharness_register_planners():
+    return [Faulty]
+'''
+
+
+def write_faulty_plugin(root: Path) -> Path:
+    """A third-party distribution registering the misbehaving planner ``faulty``."""
+    return write_dist(root, "faulty-planners", "faulty_planners", FAULTY_MODULE)

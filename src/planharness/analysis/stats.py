@@ -16,6 +16,7 @@ Definitions (docs/reports.md repeats them):
 - **A12** (Vargha and Delaney 2000) is ``P(X > Y) + P(X = Y) / 2`` for planner values ``X`` and
   reference values ``Y``; for a lower-is-better metric, ``A12 < 0.5`` favours the planner.
   Magnitude: negligible below 0.06 from 0.5, small below 0.14, medium below 0.21, else large.
+- For a rate, the comparison tables show the two rates (means), not medians.
 - **Friedman** over blocks = (scenario, repetition) in which every planner has a valid value;
   average ranks (1 = best) over the same blocks.
 """
@@ -61,10 +62,12 @@ def summarise(df: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
         for metric in metrics:
             x = metric_values(g, metric).dropna().to_numpy()
             q1, med, q3 = (np.percentile(x, [25, 50, 75]) if len(x) else (math.nan,) * 3)
+            std = float(x.std(ddof=1)) if len(x) > 1 else math.nan
+            if std < 1e-12 * max(1.0, abs(float(x.mean()))):
+                std = 0.0  # round-off of identical values, not spread
             rows.append({"kind": kind, "scenario": scenario, "planner": planner,
                          "metric": metric, "runs": len(g), "n": len(x),
-                         "mean": float(x.mean()) if len(x) else math.nan,
-                         "std": float(x.std(ddof=1)) if len(x) > 1 else math.nan,
+                         "mean": float(x.mean()) if len(x) else math.nan, "std": std,
                          "median": float(med), "q1": float(q1), "q3": float(q3),
                          "iqr": float(q3 - q1), "success_rate": rate, "failed": failed})
     return pd.DataFrame(rows)
@@ -142,8 +145,9 @@ def compare(df: pd.DataFrame, metric: str, reference: str, *, kind: str,
             else:
                 test, stat, p, x, y = "none", math.nan, math.nan, xa, ya
             effect = a12(x, y)
-            med_x = float(np.median(x)) if len(x) else math.nan
-            med_y = float(np.median(y)) if len(y) else math.nan
+            centre = np.mean if rate else np.median  # a rate's "median" is 0 or 1: show the rate
+            med_x = float(centre(x)) if len(x) else math.nan
+            med_y = float(centre(y)) if len(y) else math.nan
             family.append({"kind": kind, "scenario": scenario, "metric": metric,
                            "planner": planner, "reference": reference, "test": test,
                            "n": len(both) if paired else len(x) + len(y), "statistic": stat,

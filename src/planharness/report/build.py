@@ -70,6 +70,7 @@ class _Builder:
         self.colors = palette(sorted(self.df["planner"].unique())) if len(self.df) else {}
         self.doc = d.Document(f"planharness report: {self.meta.get('suite', out_dir.name)}")
         self.tables: dict[str, pd.DataFrame] = {}
+        self.findings: list[dict[str, Any]] = []
         (out_dir / "figures").mkdir(parents=True, exist_ok=True)
         (out_dir / "tables").mkdir(parents=True, exist_ok=True)
 
@@ -203,7 +204,9 @@ class _Builder:
                     self.doc.add(d.Table(self._comparison_table(c),
                                          f"Each planner against {reference} (paired by seed)."))
         if comps:
-            self.tables[f"{kind}_comparisons"] = pd.concat(comps, ignore_index=True)
+            allc = pd.concat(comps, ignore_index=True)
+            self.tables[f"{kind}_comparisons"] = allc
+            self.findings += allc[allc["significant"]].to_dict("records")
         ranks = []
         for m in metrics:
             r, info = friedman(df, m, kind=kind, better=self.better.get(m, "lower"))
@@ -294,6 +297,23 @@ class _Builder:
                                  colors=self.colors),
                     f"{kind}_paths_{safe}", f"{scenario}: {what}, repetition {rep}.")
 
+    def significant(self, at: int) -> None:
+        """Every significant difference in words, near the top (inserted at block ``at``)."""
+        blocks: list[d.Block] = [d.Heading("Significant differences")]
+        if not self.findings:
+            blocks.append(d.Paragraph("No comparison with the reference planner is significant "
+                                      "after Holm correction."))
+        else:
+            rows = [{"scenario": f["scenario"], "planner": f["planner"],
+                     "reference": f["reference"], "metric": f["metric"],
+                     "planner vs reference": f"{fmt(f['median'])} vs {fmt(f['reference_median'])}",
+                     "test": f["test"], "p (Holm)": fmt_p(f["p_holm"]),
+                     "A12": f"{fmt(f['a12'])} ({f['magnitude']})", "verdict": f["verdict"]}
+                    for f in self.findings]
+            blocks.append(d.Table(pd.DataFrame(rows), "Comparisons with p (Holm) below alpha; "
+                                  "rates as rates, other metrics as medians."))
+        self.doc.blocks[at:at] = blocks
+
     def failures(self) -> None:
         failed = self.df[self.df["status"] != "ok"]
         if failed.empty:
@@ -346,8 +366,10 @@ def build_report(out_dir: str | Path) -> list[Path]:
         b.intro()
         if len(b.df):
             b.reproduction()
+            at = len(b.doc.blocks)
             for kind in ("plan", "pipeline"):
                 b.kind_section(kind)
+            b.significant(at)
         b.failures()
         b.provenance()
         return b.write()

@@ -198,9 +198,11 @@ def _load_scenarios(data: dict[str, Any], where: _Where, base: Path) -> dict[str
                 scenario = scenario_from_dict({"scenario": {**body, "id": sid}},
                                               Path(where.file), overrides)
         except UserError as exc:
-            if str(exc).startswith(where.file):
-                raise
-            raise w.fail(str(exc)) from None
+            message = str(exc)
+            inline = f"{where.file}: scenario."
+            if message.startswith(inline):  # an inline scenario: name its place in the suite
+                raise UserError(message.replace(inline, f"{where.file}: {w.key}.", 1)) from None
+            raise w.fail(message) from None
         sid = _str(sid, w / "id", ident=True)
         if sid in out:
             raise (w / "id").fail(f"scenario id {sid!r} is used twice")

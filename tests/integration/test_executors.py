@@ -1,0 +1,46 @@
+"""The same suite and seed give identical result rows with 1 worker, 2 workers and dask
+(a real ``distributed.LocalCluster``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from planharness.plugins import load_registry
+from planharness.results.store import ResultStore
+from planharness.runner.drive import run_suite
+from planharness.suites.load import load_suite
+
+SMOKE = Path(__file__).resolve().parents[2] / "suites" / "smoke.toml"
+
+#: Columns that measure the machine, not the result.
+TIMING = {"wall_s", "cpu_time_s", "planning_time_s", "postprocess_s", "global_planning_time_s",
+          "global_postprocess_s", "step_time_mean_s", "step_time_p95_s", "worker", "started_at",
+          "stored_at", "campaign"}
+
+
+def rows(out: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    with ResultStore(out / "results.sqlite", create=False) as store:
+        df = store.runs()
+        steps = store.steps()
+    df = df.drop(columns=[c for c in df.columns if c in TIMING]).sort_values("run_key")
+    steps = steps.drop(columns=["plan_s"]).sort_values(["run_key", "step"])
+    return df.reset_index(drop=True), steps.reset_index(drop=True)
+
+
+@pytest.mark.parametrize("executor,workers", [("process", 2), ("dask", 2)])
+def test_results_do_not_depend_on_the_executor(tmp_path: Path, executor: str, workers: int) -> None:
+    registry = load_registry()
+    suite = load_suite(SMOKE, registry)
+    one = run_suite(suite, registry, tmp_path / "one", executor="process", workers=1,
+                    show_progress=False)
+    other = run_suite(suite, registry, tmp_path / "other", executor=executor, workers=workers,
+                      show_progress=False)
+    assert one.done == other.done == 8 and not one.lost and not other.lost
+    a, a_steps = rows(tmp_path / "one")
+    b, b_steps = rows(tmp_path / "other")
+    pd.testing.assert_frame_equal(a, b)
+    pd.testing.assert_frame_equal(a_steps, b_steps)
+    assert len(a_steps) > 100

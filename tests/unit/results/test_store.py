@@ -1,0 +1,61 @@
+"""The SQLite store: a record goes in whole and comes back as the tidy frame."""
+
+from __future__ import annotations
+
+import sqlite3
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planharness.errors import UserError
+from planharness.plugins import load_registry
+from planharness.results.store import ResultStore
+from planharness.runner.run import run_one
+from planharness.suites.expand import expand
+from planharness.suites.load import load_suite
+
+SMOKE = Path(__file__).resolve().parents[3] / "suites" / "smoke.toml"
+
+
+def test_round_trip_of_a_plan_and_a_pipeline_run(tmp_path: Path) -> None:
+    runs = expand(load_suite(SMOKE, load_registry()))
+    plan, pipe = runs[0], runs[-1]
+    with ResultStore(tmp_path / "r.sqlite") as store:
+        store.set_plan(runs)
+        for spec in (plan, pipe):
+            store.put_scenario(spec.scenario, None)
+            record = run_one(spec)
+            store.put(spec, record, campaign=1)
+        assert store.stored_keys() == {plan.run_key, pipe.run_key}
+        df = store.runs().set_index("run_key")
+        assert df.loc[plan.run_key, "kind"] == "plan"
+        assert df.loc[plan.run_key, "feasible"] == 1.0
+        path = store.array(plan.run_key, "path")
+        assert path is not None and path.shape[1] == 2
+        assert df.loc[plan.run_key, "length"] == pytest.approx(
+            float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()))
+        assert df.loc[pipe.run_key, "termination"] in ("goal", "collision", "time_limit")
+        steps = store.steps()
+        assert len(steps) == df.loc[pipe.run_key, "time_steps"]
+        traj = store.array(pipe.run_key, "trajectory")
+        assert traj is not None and np.allclose(traj[:, 0], steps["x"])
+        conv = store.convergence()
+        assert set(conv["run_key"]) == {plan.run_key, pipe.run_key}
+        grid = store.scenarios()
+        assert set(grid["scenario"]) == {"dense", "single"}
+
+
+def test_refuses_a_file_that_is_not_a_store(tmp_path: Path) -> None:
+    junk = tmp_path / "junk.sqlite"
+    junk.write_text("not a database at all, just text" * 10)
+    with pytest.raises(UserError, match="not a planharness results database"):
+        ResultStore(junk)
+    with pytest.raises(UserError, match="no results database"):
+        ResultStore(tmp_path / "none.sqlite", create=False)
+    newer = tmp_path / "newer.sqlite"
+    ResultStore(newer).close()
+    with sqlite3.connect(newer) as conn:
+        conn.execute("UPDATE meta SET value='99' WHERE key='schema_version'")
+    with pytest.raises(UserError, match="schema version 99"):
+        ResultStore(newer)
