@@ -44,3 +44,29 @@ def test_results_do_not_depend_on_the_executor(tmp_path: Path, executor: str, wo
     pd.testing.assert_frame_equal(a, b)
     pd.testing.assert_frame_equal(a_steps, b_steps)
     assert len(a_steps) > 100
+
+
+def test_harness_run_on_an_existing_dask_cluster(tmp_path: Path) -> None:
+    """``--scheduler ADDR``: the CLI connects to a cluster it did not start."""
+    import os
+    import subprocess
+    import sys
+
+    from distributed import LocalCluster
+
+    harness = str(Path(sys.executable).with_name("harness"))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        proc = subprocess.run([harness, "run", str(SMOKE), "--out", str(tmp_path / "d"),
+                               "--scheduler", cluster.scheduler_address, "--quiet",
+                               "--no-report"], capture_output=True, text=True, check=False,
+                              env=dict(os.environ), timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "8 run now (0 failed)" in proc.stdout
+    with ResultStore(tmp_path / "d" / "results.sqlite", create=False) as store:
+        camp = store.campaigns()
+    assert camp["executor"].tolist() == ["dask"]
+    bad = subprocess.run([harness, "run", str(SMOKE), "--out", str(tmp_path / "e"),
+                          "--scheduler", "tcp://127.0.0.1:9", "--quiet"], capture_output=True,
+                         text=True, check=False, timeout=120)
+    assert bad.returncode == 2 and "cannot connect" in bad.stderr, bad.stderr
