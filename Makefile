@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed
-PLUGINS := $(wildcard plugins/*/pyproject.toml)
+PLUGINS := $(wildcard plugins/*/pyproject.toml) $(wildcard examples/*/pyproject.toml)
 
 .PHONY: setup run ablation demo test test-slow bench lint clean
 
@@ -13,6 +13,9 @@ $(STAMP): pyproject.toml $(PLUGINS)
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q -e '.[test,dev]' $(foreach p,$(dir $(PLUGINS)),-e $(p))
+	# mealpy 3.0.3 pins numpy<=1.26.0 but runs on numpy 2 (plugins/planharness-mealpy/README.md):
+	# --no-deps keeps the environment's numpy; opfunu, its other requirement, comes with the plugin.
+	$(PIP) install -q --no-deps 'mealpy==3.0.3'
 	touch $(STAMP)
 
 setup: $(STAMP)
@@ -36,7 +39,7 @@ demo: setup
 		--plot reports/demo/idbo-idwa.png
 
 lint: setup
-	$(VENV)/bin/ruff check src plugins tests
+	$(VENV)/bin/ruff check src plugins examples tests
 	$(VENV)/bin/mypy
 
 # Every test except those marked slow; benchmark bodies run once (--benchmark-disable) so they keep working.

@@ -1,5 +1,5 @@
-"""Every registered local planner on the same checks: deterministic, commands inside the
-window, reaches the goal of the static paper scenario, never collides there."""
+"""Every registered local planner on the same conformance checks (``planharness.testing``),
+and on the static paper scenario, which every built-in must finish without collision."""
 
 from __future__ import annotations
 
@@ -11,21 +11,26 @@ from planharness.plugins import load_registry
 from planharness.reference import shortest_path
 from planharness.scenarios import load_scenario
 from planharness.sim.episode import run_episode
+from planharness.testing import LOCAL_CHECKS
+from planharness.testing.checks import check_declares_contract
 
 REGISTRY = load_registry()
 LOCAL = [e.id for e in REGISTRY.planners if e.item.specs.kind == "local"]
 
 
+@pytest.mark.parametrize("check", LOCAL_CHECKS, ids=lambda c: c.__name__)
 @pytest.mark.parametrize("pid", LOCAL)
-def test_local_planner_contract(pid: str) -> None:
+def test_local_planner_check(pid: str, check: object) -> None:
+    cls = REGISTRY.planner(pid)
+    check_declares_contract(cls, "local")
+    check(cls)  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("pid", [p for p in LOCAL if REGISTRY.planners[p].distribution
+                                 == "planharness-dwa"])
+def test_built_in_local_planners_finish_the_static_scenario(pid: str) -> None:
     sc = load_scenario("paper/static")
     path, _, _ = shortest_path(sc.grid, sc.start, sc.goal)
     cls = REGISTRY.planner(pid)
-    runs = [run_episode(sc, cls(cls.Config()), path, (), np.random.default_rng(5)) for _ in range(2)]
-    np.testing.assert_array_equal(runs[0].steps.pose, runs[1].steps.pose)
-    m = episode_metrics(runs[0])
+    m = episode_metrics(run_episode(sc, cls(cls.Config()), path, (), np.random.default_rng(5)))
     assert m["success"], m
-    s = runs[0].steps
-    # The simulator clips to the window; a planner should not need it.
-    np.testing.assert_allclose(s.v, s.v_cmd, atol=1e-9)
-    np.testing.assert_allclose(s.w, s.w_cmd, atol=1e-9)

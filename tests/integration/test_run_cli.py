@@ -38,7 +38,7 @@ def smoke_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("smoke")
     proc = harness("run", str(SMOKE), "--out", str(out), "-j", "2", "--quiet")
     assert proc.returncode == 0, proc.stderr
-    assert "8 runs planned, 0 already stored, 8 run now (0 failed)" in proc.stdout
+    assert "12 runs planned, 0 already stored, 12 run now (0 failed)" in proc.stdout
     return out
 
 
@@ -46,14 +46,14 @@ def test_validate_prints_what_would_run() -> None:
     proc = harness("validate", str(SMOKE), "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
-    assert data["runs"] == 8
+    assert data["runs"] == 12
     counts = {(c["scenario"], c["planner"]): c["runs"] for c in data["counts"]}
     assert counts[("dense", "astar")] == 2 and counts[("single", "idbo-small+idwa")] == 2
 
 
 def test_run_stores_every_run_and_writes_the_report(smoke_out: Path) -> None:
     rows = runs_in(smoke_out / "results.sqlite")
-    assert len(rows) == 8 and all(status == "ok" for _, status, _ in rows)
+    assert len(rows) == 12 and all(status == "ok" for _, status, _ in rows)
     for name in ("report.md", "report.html", "tables/runs.csv", "tables/plan_summary.csv",
                  "tables/plan_comparisons.csv", "figures/plan_length.png",
                  "figures/convergence.png", "figures/ecdf_length_ratio.png",
@@ -72,7 +72,7 @@ def test_a_second_run_skips_what_is_stored(smoke_out: Path) -> None:
     before = runs_in(smoke_out / "results.sqlite")
     proc = harness("run", str(SMOKE), "--out", str(smoke_out), "--quiet", "--no-report")
     assert proc.returncode == 0, proc.stderr
-    assert "8 already stored, 0 run now" in proc.stdout
+    assert "12 already stored, 0 run now" in proc.stdout
     assert runs_in(smoke_out / "results.sqlite") == before
 
 
@@ -82,7 +82,7 @@ def test_export_csv_and_parquet(smoke_out: Path, tmp_path: Path) -> None:
         assert proc.returncode == 0, proc.stderr
         read = pd.read_csv if fmt == "csv" else pd.read_parquet
         runs = read(tmp_path / fmt / f"runs.{fmt}")
-        assert len(runs) == 8 and {"run_key", "planner", "length", "status"} <= set(runs.columns)
+        assert len(runs) == 12 and {"run_key", "planner", "length", "status"} <= set(runs.columns)
         steps = read(tmp_path / fmt / f"steps.{fmt}")
         assert steps["run_key"].nunique() == 2  # the two pipeline episodes
         conv = read(tmp_path / fmt / f"convergence.{fmt}")
@@ -165,12 +165,12 @@ def test_an_interrupted_suite_resumes_and_loses_nothing(tmp_path: Path) -> None:
     proc.communicate(timeout=120)
     assert proc.returncode != 0
     kept = runs_in(db)
-    assert 3 <= len(kept) < 24
+    assert 3 <= len(kept) < 36
     again = harness("run", str(suite), "--out", str(out), "-j", "2", "--quiet", "--no-report")
     assert again.returncode == 0, again.stderr
-    assert f"{len(kept)} already stored, {24 - len(kept)} run now" in again.stdout
+    assert f"{len(kept)} already stored, {36 - len(kept)} run now" in again.stdout
     final = runs_in(db)
-    assert len(final) == 24 and set(kept) <= set(final)
+    assert len(final) == 36 and set(kept) <= set(final)
 
 
 def runs_in_safe(db: Path) -> int:

@@ -63,7 +63,7 @@ def summarise(df: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
             x = metric_values(g, metric).dropna().to_numpy()
             q1, med, q3 = (np.percentile(x, [25, 50, 75]) if len(x) else (math.nan,) * 3)
             std = float(x.std(ddof=1)) if len(x) > 1 else math.nan
-            if std < 1e-12 * max(1.0, abs(float(x.mean()))):
+            if len(x) > 1 and std < 1e-12 * max(1.0, abs(float(x.mean()))):
                 std = 0.0  # round-off of identical values, not spread
             rows.append({"kind": kind, "scenario": scenario, "planner": planner,
                          "metric": metric, "runs": len(g), "n": len(x),

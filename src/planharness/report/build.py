@@ -184,7 +184,8 @@ class _Builder:
         default = "metrics" if kind == "plan" else "pipeline_metrics"
         metrics = [m for m in self.spec.get(default, []) if m in df.columns]
         rate = "feasible" if kind == "plan" else "success"
-        reference = self.spec.get("reference" if kind == "plan" else "pipeline_reference")
+        refs = self.spec.get("reference" if kind == "plan" else "pipeline_reference") or []
+        references = [refs] if isinstance(refs, str) else list(refs)
         self.doc.add(d.Heading(KIND_TITLES[kind]))
         summary = summarise(df, [rate, *metrics])
         self.tables[f"{kind}_summary"] = summary
@@ -194,7 +195,9 @@ class _Builder:
             shown = self._summary_table(s, rate, metrics)
             self.doc.add(d.Table(shown, f"{rate} rate over all runs; metrics over successful "
                                         f"runs: median [q1–q3]; mean ± std."))
-            if reference and reference in set(s["planner"]):
+            for reference in references:
+                if reference not in set(s["planner"]):
+                    continue
                 c = pd.concat([compare(df[df["scenario"] == scenario], m, reference, kind=kind,
                                        better=self.better.get(m, "lower"),
                                        alpha=self.spec.get("alpha", 0.05))

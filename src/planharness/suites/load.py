@@ -297,19 +297,27 @@ def _load_pipelines(data: dict[str, Any], where: _Where, registry: PluginRegistr
     return out
 
 
+def _references(table: dict[str, Any], key: str, w: _Where, valid: list[str], what: str
+                ) -> tuple[str, ...]:
+    """One id or a list of ids (default: the first runnable one)."""
+    value = table.get(key, valid[:1])
+    refs = [value] if isinstance(value, str) else value
+    if not isinstance(refs, list) or not all(isinstance(r, str) for r in refs):
+        raise (w / key).fail(f"expected an id or a list of ids, got {value!r}")
+    for r in refs:
+        if r not in valid:
+            raise (w / key).fail(f"{r!r} is not {what}; valid: {', '.join(valid) or 'none'}")
+    return tuple(refs)
+
+
 def _load_report(value: Any, w: _Where, scenarios: dict[str, Scenario],
                  planners: dict[str, PlannerRef], pipelines: dict[str, PipelineRef],
                  registry: PluginRegistry) -> ReportSpec:
     table = _table(value, w, REPORT_KEYS)
     global_ids = [p.id for p in planners.values() if p.kind == "global" and p.scenarios]
-    reference = table.get("reference", global_ids[0] if global_ids else None)
-    if reference is not None and reference not in global_ids:
-        raise (w / "reference").fail(f"{reference!r} is not a global [[planner]] that runs; "
-                                     f"valid: {', '.join(global_ids) or 'none'}")
-    pipe_ref = table.get("pipeline_reference", next(iter(pipelines), None))
-    if pipe_ref is not None and pipe_ref not in pipelines:
-        raise (w / "pipeline_reference").fail(f"{pipe_ref!r} is not a [[pipeline]] id; valid: "
-                                              f"{', '.join(pipelines) or 'none'}")
+    reference = _references(table, "reference", w, global_ids,
+                            "a global [[planner]] that runs")
+    pipe_ref = _references(table, "pipeline_reference", w, list(pipelines), "a [[pipeline]] id")
     alpha = table.get("alpha", 0.05)
     if not isinstance(alpha, float | int) or isinstance(alpha, bool) or not 0 < alpha < 1:
         raise (w / "alpha").fail(f"expected a significance level in (0, 1), got {alpha!r}")

@@ -81,8 +81,9 @@ DEFAULT_PIPELINE_METRICS = ("length", "time_s", "time_steps", "turns", "min_clea
 class ReportSpec:
     """How the report compares: reference planners, significance level, metrics shown."""
 
-    reference: str | None = None
-    pipeline_reference: str | None = None
+    #: Every global planner is tested against each of these (a suite writes one id or a list).
+    reference: tuple[str, ...] = ()
+    pipeline_reference: tuple[str, ...] = ()
     alpha: float = 0.05
     metrics: tuple[str, ...] = DEFAULT_METRICS
     pipeline_metrics: tuple[str, ...] = DEFAULT_PIPELINE_METRICS

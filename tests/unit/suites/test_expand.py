@@ -27,7 +27,7 @@ def test_keys_are_the_same_in_another_process(tmp_path: Path) -> None:
     here = [r.run_key for r in expand(load_suite(SMOKE, load_registry()))]
     there = subprocess.run([sys.executable, "-c", KEYS], capture_output=True, text=True,
                            check=True, env={"PYTHONHASHSEED": "123"}).stdout.split()
-    assert here == there and len(set(here)) == len(here) == 8
+    assert here == there and len(set(here)) == len(here) == 12
 
 
 def test_keys_change_with_seed_params_budget_and_scenario(tmp_path: Path) -> None:

@@ -1,0 +1,13 @@
+"""Registers the mealpy bridge."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from planharness import hookimpl
+from planharness_mealpy.bridge import MealpyPlanner
+
+
+@hookimpl
+def planharness_register_planners() -> list[type[Any]]:
+    return [MealpyPlanner]

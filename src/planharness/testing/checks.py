@@ -1,0 +1,263 @@
+"""Conformance checks for planner authors (scikit-learn's ``check_estimator``).
+
+``check_global_planner(MyPlanner)`` and ``check_local_planner(MyPlanner)`` run every check and
+raise :class:`PlannerCheckError` naming each one that failed, so a plugin's own test suite is
+one line::
+
+    from planharness.testing import check_global_planner
+
+    def test_my_planner_conforms():
+        check_global_planner(MyPlanner)
+
+Each check is also a function of its own (``GLOBAL_CHECKS``, ``LOCAL_CHECKS``), for
+``pytest.mark.parametrize``. ``tests/conformance/`` runs them over every registered planner.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pickle
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from planharness.maps.collision import path_free
+from planharness.maps.loaders import load_map
+from planharness.planning.budget import Budget
+from planharness.planning.local_planner import Observation
+from planharness.planning.query import PlanningQuery
+from planharness.planning.solve import ENDPOINT_TOLERANCE_M, GlobalOutcome, solve_global
+from planharness.planning.status import PlanStatus
+
+ID_PATTERN = re.compile(r"^[a-z0-9]+(-[a-z0-9]+)*$")
+
+
+class PlannerCheckError(AssertionError):
+    """One or more conformance checks failed; the message lists each with its reason."""
+
+
+@dataclass(frozen=True, slots=True)
+class CheckSetup:
+    """What the checks plan on: a query and a budget small enough to be quick."""
+
+    query: PlanningQuery
+    budget: Budget
+    seed: int = 0
+
+
+def default_setup(cls: type[Any]) -> CheckSetup:
+    """The sparse 20x20 paper map, corner to corner, with a small iteration budget."""
+    grid = load_map("paper/dynamic-sparse")
+    query = PlanningQuery(grid, np.array([0.5, 0.5]), np.array([19.5, 19.5]))
+    default = getattr(cls, "default_budget", None)
+    if default is not None and default.max_time_s and not default.max_iterations:
+        budget = Budget(max_iterations=1500)  # sampling planners: iterations repeat, seconds do not
+    else:
+        budget = Budget(max_iterations=30)
+    return CheckSetup(query, budget)
+
+
+def _solve(cls: type[Any], setup: CheckSetup, rng: Any = None) -> GlobalOutcome:
+    rng = np.random.default_rng(setup.seed) if rng is None else rng
+    return solve_global(cls(cls.Config()), setup.query, setup.budget, rng,
+                        planner_id=str(getattr(cls, "id", cls.__name__)))
+
+
+# -- global planner checks -----------------------------------------------------------------------
+def check_declares_contract(cls: type[Any], kind: str) -> None:
+    """``id`` (lower-case kebab), ``specs.kind``, and a dataclass ``Config``."""
+    pid = getattr(cls, "id", None)
+    if not isinstance(pid, str) or not ID_PATTERN.match(pid):
+        raise PlannerCheckError(f"id {pid!r} is not a lower-case kebab string such as 'my-planner'")
+    specs = getattr(cls, "specs", None)
+    if getattr(specs, "kind", None) != kind:
+        raise PlannerCheckError(f"specs.kind is {getattr(specs, 'kind', None)!r}, expected {kind!r}")
+    if not dataclasses.is_dataclass(getattr(cls, "Config", None)):
+        raise PlannerCheckError("Config is not a dataclass")
+
+
+def check_config_builds_from_defaults(cls: type[Any]) -> None:
+    """``cls.Config()`` needs no arguments and ``cls(config)`` does no work that can fail."""
+    try:
+        cls(cls.Config())
+    except Exception as exc:
+        raise PlannerCheckError(f"cls(cls.Config()) raised {type(exc).__name__}: {exc}") from None
+
+
+def check_pickles(cls: type[Any]) -> None:
+    """The planner and its config pickle, so runs reach worker processes and dask."""
+    try:
+        config = pickle.loads(pickle.dumps(cls.Config()))
+        pickle.loads(pickle.dumps(cls(config)))
+    except Exception as exc:
+        raise PlannerCheckError(f"does not pickle: {type(exc).__name__}: {exc}") from None
+    if config != cls.Config():
+        raise PlannerCheckError("the config changes when pickled and unpickled")
+
+
+def check_same_seed_same_result(cls: type[Any], setup: CheckSetup) -> None:
+    """Two runs with the same seed give the same status and the same path."""
+    a, b = _solve(cls, setup), _solve(cls, setup)
+    if a.status is not b.status or a.raw_path.shape != b.raw_path.shape or \
+            not np.array_equal(a.raw_path, b.raw_path):
+        raise PlannerCheckError(f"the same seed gave different results ({a.status.value}, "
+                                f"{len(a.raw_path)} nodes vs {b.status.value}, "
+                                f"{len(b.raw_path)} nodes)")
+
+
+def check_path_ends_and_feasibility(cls: type[Any], setup: CheckSetup) -> None:
+    """A returned path starts at the start and ends at the goal; a path reported as a solution
+    passes the exact collision rule (the harness turns a false claim into ``invalid_path``)."""
+    out = _solve(cls, setup)
+    if out.status is PlanStatus.CRASH:
+        raise PlannerCheckError(f"crashed on a solvable query: {out.message}")
+    if out.status is PlanStatus.INVALID_PATH:
+        raise PlannerCheckError(f"invalid path: {out.message}")
+    path, q = out.raw_path, setup.query
+    if len(path):
+        if np.linalg.norm(path[0] - q.start) > ENDPOINT_TOLERANCE_M or \
+                np.linalg.norm(path[-1] - q.goal) > ENDPOINT_TOLERANCE_M:
+            raise PlannerCheckError(f"path runs {path[0].tolist()} -> {path[-1].tolist()}, not "
+                                    f"start -> goal")
+    if out.status is PlanStatus.EXACT_SOLUTION and not path_free(q.grid, path):
+        raise PlannerCheckError("a path reported as a solution breaks the exact rule")
+
+
+def check_budget_respected(cls: type[Any], setup: CheckSetup) -> None:
+    """Iterations, evaluations and time stay within the budget (with the runner's margin)."""
+    from planharness.runner.run import over_budget
+
+    reason = over_budget(setup.budget, _solve(cls, setup))
+    if reason:
+        raise PlannerCheckError(reason)
+
+
+def check_query_not_mutated(cls: type[Any], setup: CheckSetup) -> None:
+    """The query's start, goal and grid are the same after planning."""
+    q = setup.query
+    before = (q.start.copy(), q.goal.copy(), q.grid.occ.copy())
+    _solve(cls, setup)
+    if not (np.array_equal(q.start, before[0]) and np.array_equal(q.goal, before[1])
+            and np.array_equal(q.grid.occ, before[2])):
+        raise PlannerCheckError("plan() changed the query")
+
+
+class _ExplodingRng:
+    """Any use of this 'generator' raises: checks that an error inside plan() becomes a failed
+    status, not an exception out of the harness."""
+
+    def __getattr__(self, name: str) -> Any:
+        raise RuntimeError(f"deliberate error from rng.{name} (conformance check)")
+
+
+def check_error_becomes_failed_status(cls: type[Any], setup: CheckSetup) -> None:
+    """An exception inside ``plan`` becomes a ``crash`` result; planners that draw no random
+    numbers (specs.stochastic false) are not affected and pass."""
+    try:
+        out = _solve(cls, setup, rng=_ExplodingRng())
+    except Exception as exc:
+        raise PlannerCheckError(f"an error inside plan() escaped: {type(exc).__name__}") from None
+    stochastic = getattr(cls.specs, "stochastic", True)
+    if stochastic and out.status is not PlanStatus.CRASH:
+        raise PlannerCheckError(f"an error inside plan() gave status {out.status.value}, not "
+                                f"crash (does it swallow exceptions or ignore its rng?)")
+
+
+GLOBAL_CHECKS: tuple[Callable[..., None], ...] = (
+    check_config_builds_from_defaults, check_pickles, check_same_seed_same_result,
+    check_path_ends_and_feasibility, check_budget_respected, check_query_not_mutated,
+    check_error_becomes_failed_status)
+
+
+def check_global_planner(cls: type[Any], setup: CheckSetup | None = None) -> None:
+    """Run every global-planner check; raise :class:`PlannerCheckError` listing the failures."""
+    setup = setup or default_setup(cls)
+    failures = []
+    try:
+        check_declares_contract(cls, "global")
+    except PlannerCheckError as exc:
+        raise PlannerCheckError(f"{cls.__name__}: {exc}") from None
+    for check in GLOBAL_CHECKS:
+        try:
+            if check in (check_config_builds_from_defaults, check_pickles):
+                check(cls)
+            else:
+                check(cls, setup)
+        except PlannerCheckError as exc:
+            failures.append(f"{check.__name__}: {exc}")
+    if failures:
+        raise PlannerCheckError(f"{cls.__name__} fails {len(failures)} check(s): "
+                                + "; ".join(failures))
+
+
+# -- local planner checks ------------------------------------------------------------------------
+def _episode(cls: type[Any], seed: int = 5) -> Any:
+    from planharness.reference import shortest_path
+    from planharness.scenarios.scenario import load_scenario
+    from planharness.sim.episode import run_episode
+
+    sc = load_scenario("paper/dynamic-single")
+    path, _, _ = shortest_path(sc.grid, sc.start, sc.goal)
+    assert path is not None
+    obstacles = sc.realise(np.random.default_rng(seed), path)
+    return run_episode(sc, cls(cls.Config()), path, obstacles, np.random.default_rng(seed))
+
+
+def check_local_deterministic_and_in_window(cls: type[Any]) -> None:
+    """The same seed gives the same episode; commands stay inside the dynamic window (the
+    simulator clips, so a planner that needs clipping shows it); no planner error."""
+    a, b = _episode(cls), _episode(cls)
+    if a.termination == "planner_error":
+        raise PlannerCheckError(f"raised during the episode: {a.message}")
+    if a.steps.pose.shape != b.steps.pose.shape or not np.array_equal(a.steps.pose, b.steps.pose):
+        raise PlannerCheckError("the same seed gave different episodes")
+    if not (np.allclose(a.steps.v, a.steps.v_cmd, atol=1e-9)
+            and np.allclose(a.steps.w, a.steps.w_cmd, atol=1e-9)):
+        raise PlannerCheckError("asked for (v, ω) outside the dynamic window")
+
+
+def check_observation_not_mutated(cls: type[Any]) -> None:
+    """``compute_command`` does not change its observation."""
+    from planharness.reference import shortest_path
+
+    grid = load_map("paper/dynamic-sparse")
+    start, goal = np.array([0.5, 0.5]), np.array([19.5, 19.5])
+    path, _, _ = shortest_path(grid, start, goal)
+    assert path is not None
+    planner = cls(cls.Config())
+    planner.reset(path, 0.2, np.random.default_rng(0))
+    obs = Observation(time_s=0.0, pose=np.array([0.5, 0.5, 0.7]), velocity=np.zeros(2),
+                      grid=grid, goal=goal, obstacle_positions=np.array([[3.0, 3.0]]),
+                      obstacle_velocities=np.array([[-0.3, 0.0]]), obstacle_radii=np.array([0.5]))
+    copies = [np.array(getattr(obs, f.name), copy=True) for f in dataclasses.fields(obs)
+              if isinstance(getattr(obs, f.name), np.ndarray)]
+    planner.compute_command(obs)
+    now = [getattr(obs, f.name) for f in dataclasses.fields(obs)
+           if isinstance(getattr(obs, f.name), np.ndarray)]
+    if not all(np.array_equal(a, b) for a, b in zip(copies, now, strict=True)):
+        raise PlannerCheckError("compute_command() changed its observation")
+
+
+LOCAL_CHECKS: tuple[Callable[..., None], ...] = (
+    check_config_builds_from_defaults, check_pickles, check_local_deterministic_and_in_window,
+    check_observation_not_mutated)
+
+
+def check_local_planner(cls: type[Any]) -> None:
+    """Run every local-planner check; raise :class:`PlannerCheckError` listing the failures."""
+    try:
+        check_declares_contract(cls, "local")
+    except PlannerCheckError as exc:
+        raise PlannerCheckError(f"{cls.__name__}: {exc}") from None
+    failures = []
+    for check in LOCAL_CHECKS:
+        try:
+            check(cls)
+        except PlannerCheckError as exc:
+            failures.append(f"{check.__name__}: {exc}")
+    if failures:
+        raise PlannerCheckError(f"{cls.__name__} fails {len(failures)} check(s): "
+                                + "; ".join(failures))
