@@ -236,9 +236,12 @@ class _Builder:
         if kind == "plan":
             conv = self.conv[self.conv["kind"] == "plan"]
             if len(conv):
-                self.figure(convergence_figure(conv, colors=self.colors), "convergence",
-                            "Convergence: best feasible length per iteration, median and IQR "
-                            "band over seeds.")
+                optima = {str(k): float(v) for k, v in self.scenarios["optimum"].items()
+                          if v is not None and np.isfinite(v)}
+                self.figure(convergence_figure(conv, colors=self.colors, optima=optima),
+                            "convergence", "Convergence: best feasible length against the share "
+                            "of the iteration budget used, median and IQR band over seeds (a seed "
+                            "counts once it has a feasible path); the exact optimum dashed.")
             if "length_ratio" in df and df["length_ratio"].notna().any():
                 self.figure(ecdf_figure(df, colors=self.colors), "ecdf_length_ratio",
                             "ECDF of path length / exact any-angle optimum (post-processed).")

@@ -63,9 +63,12 @@ def metric_figure(df: pd.DataFrame, metric: str, *, label: str = "",
     return fig
 
 
-def convergence_figure(conv: pd.DataFrame, *, colors: dict[str, Any] | None = None) -> Figure:
-    """Best feasible length against iteration: median over seeds and the IQR band, one panel per
-    scenario. A seed counts at an iteration once it has a feasible path (the share is shown)."""
+def convergence_figure(conv: pd.DataFrame, *, colors: dict[str, Any] | None = None,
+                       optima: dict[str, float] | None = None) -> Figure:
+    """Best feasible length against the share of the iteration budget used (planners iterate on
+    different scales: 100 generations, 3000 RRT* samples): median over seeds and the IQR band,
+    one panel per scenario, the exact optimum dashed. A seed counts once it has a feasible path.
+    Planners with fewer than three history rows (A*, the exact reference) are not drawn."""
     scenarios = sorted(conv["scenario"].unique())
     colors = colors or palette(sorted(conv["planner"].unique()))
     fig, axes = _scenario_axes(len(scenarios), width=5.0)
@@ -74,23 +77,26 @@ def convergence_figure(conv: pd.DataFrame, *, colors: dict[str, Any] | None = No
         for planner, g in c.groupby("planner", sort=True):
             wide = g.pivot_table(index="iteration", columns="repetition",
                                  values="best_feasible_length", aggfunc="first")
-            if wide.empty or wide.isna().all().all():
+            if len(wide) < 3 or wide.isna().all().all():
                 continue
-            it = wide.index.to_numpy()
+            it = wide.index.to_numpy(dtype=float)
             vals = wide.to_numpy(dtype=float)
             have = np.isfinite(vals).sum(axis=1)
             with np.errstate(all="ignore"):
                 q1, med, q3 = (np.nanpercentile(np.where(have[:, None] > 0, vals, 0.0), q, axis=1)
                                for q in (25, 50, 75))
             show = have > 0
+            x = it / max(it.max(), 1.0)
             col = colors.get(planner)
-            ax.plot(it[show], med[show], color=col, lw=1.6, label=str(planner),
-                    marker="o" if show.sum() <= 2 else None)
-            ax.fill_between(it[show], q1[show], q3[show], color=col, alpha=0.2, lw=0)
+            ax.plot(x[show], med[show], color=col, lw=1.6, label=f"{planner} ({int(it.max())} it.)")
+            ax.fill_between(x[show], q1[show], q3[show], color=col, alpha=0.2, lw=0)
+        if optima and np.isfinite(optima.get(scenario, np.nan)):
+            ax.axhline(optima[scenario], color="0.3", ls="--", lw=0.9, label="exact optimum")
         ax.set_title(scenario, fontsize=10)
-        ax.set_xlabel("iteration")
+        ax.set_xlabel("iteration / iteration budget")
         ax.set_ylabel("best feasible length (m)")
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
 

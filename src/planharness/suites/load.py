@@ -112,6 +112,25 @@ def _str_list(value: Any, where: _Where, valid: list[str] | tuple[str, ...] | No
     return tuple(value)
 
 
+def _complete_table(value: Any, where: _Where, keys: tuple[str, ...]) -> None:
+    """A table with exactly these keys, all of them required."""
+    _table(value, where, keys)
+    for key in keys:
+        if key not in value:
+            raise (where / key).fail("required")
+
+
+def _one_of(value: Any, where: _Where, valid: list[str]) -> None:
+    if not isinstance(value, str) or value not in valid:
+        raise where.fail(f"{value!r} is not known; valid: {', '.join(valid) or 'none'}")
+
+
+def _real(value: Any, where: _Where, what: str) -> float:
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise where.fail(f"expected {what}, got {value!r}")
+    return float(value)
+
+
 def _postprocess(value: Any, where: _Where) -> tuple[str, ...]:
     if value == "none" or value == []:
         return ()
@@ -335,30 +354,23 @@ def _load_report(value: Any, w: _Where, scenarios: dict[str, Scenario],
     paper = []
     for n, item in enumerate(_tables(table, "paper", w)):
         wi = w / "paper" / n
-        _table(item, wi, PAPER_KEYS)
-        for key in PAPER_KEYS:
-            if key not in item:
-                raise (wi / key).fail("required")
-        _str_list([item["scenario"]], wi / "scenario", list(scenarios))
-        _str_list([item["planner"]], wi / "planner", runnable)
-        _str_list([item["metric"]], wi / "metric", tuple(dict.fromkeys((*plan_valid, *pipe_valid))))
-        if not isinstance(item["value"], int | float) or isinstance(item["value"], bool):
-            raise (wi / "value").fail(f"expected a number, got {item['value']!r}")
+        _complete_table(item, wi, PAPER_KEYS)
+        _one_of(item["scenario"], wi / "scenario", list(scenarios))
+        _one_of(item["planner"], wi / "planner", runnable)
+        _one_of(item["metric"], wi / "metric", list(dict.fromkeys((*plan_valid, *pipe_valid))))
         paper.append(PaperValue(str(item["table"]), item["scenario"], item["planner"],
-                                item["metric"], float(item["value"])))
+                                item["metric"], _real(item["value"], wi / "value", "a number")))
     claims = []
     for n, item in enumerate(_tables(table, "claim", w)):
         wi = w / "claim" / n
-        _table(item, wi, CLAIM_KEYS)
-        for key in CLAIM_KEYS:
-            if key not in item:
-                raise (wi / key).fail("required")
-        _str_list([item["planner"], item["versus"]], wi / "planner", runnable)
+        _complete_table(item, wi, CLAIM_KEYS)
+        _one_of(item["planner"], wi / "planner", runnable)
+        _one_of(item["versus"], wi / "versus", runnable)
+        _one_of(item["metric"], wi / "metric", list(dict.fromkeys((*plan_valid, *pipe_valid))))
         scen = _str_list(item["scenarios"], wi / "scenarios", list(scenarios))
-        if not isinstance(item["change"], int | float) or isinstance(item["change"], bool):
-            raise (wi / "change").fail(f"expected a fraction such as -0.065, got {item['change']!r}")
         claims.append(Claim(str(item["name"]), str(item["metric"]), item["planner"],
-                            item["versus"], scen, float(item["change"])))
+                            item["versus"], scen,
+                            _real(item["change"], wi / "change", "a fraction such as -0.065")))
     return ReportSpec(reference=reference, pipeline_reference=pipe_ref, alpha=float(alpha),
                       metrics=metrics, pipeline_metrics=pmetrics, optimum=optimum,
                       paper=tuple(paper), claims=tuple(claims))

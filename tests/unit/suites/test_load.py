@@ -138,6 +138,31 @@ def test_report_options_are_checked(tmp_path: Path, registry: PluginRegistry) ->
         load_suite(write(tmp_path, bad_metric), registry)
 
 
+def test_paper_values_and_claims_are_checked(tmp_path: Path, registry: PluginRegistry) -> None:
+    claim = GOOD + """
+[[report.claim]]
+name = "shorter"
+metric = "length"
+planner = "idbo-small+idwa"
+versus = "dbo+dwa"
+scenarios = ["single"]
+change = -0.05
+"""
+    with pytest.raises(UserError, match=r"report.claim\[0\].versus.*'dbo\+dwa'.*valid:"):
+        load_suite(write(tmp_path, claim), registry)
+    paper = GOOD + """
+[[report.paper]]
+table = "Table 1"
+scenario = "dense"
+planner = "idbo-small"
+metric = "length"
+"""
+    with pytest.raises(UserError, match=r"report.paper\[0\].value: required"):
+        load_suite(write(tmp_path, paper), registry)
+    loaded = load_suite(write(tmp_path, paper + "value = 27.64\n"), registry)
+    assert loaded.report.paper[0].value == 27.64
+
+
 def test_shipped_suites_are_valid(registry: PluginRegistry) -> None:
     root = Path(__file__).resolve().parents[3] / "suites"
     names = sorted(p.name for p in root.glob("*.toml"))
