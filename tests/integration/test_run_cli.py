@@ -147,21 +147,47 @@ plugin = "astar"
     assert "Failed runs" in (out / "report.md").read_text()
 
 
-def test_an_interrupted_suite_resumes_and_loses_nothing(tmp_path: Path) -> None:
-    suite = tmp_path / "long.toml"
+def result_rows(db: Path) -> list[tuple[object, ...]]:
+    """Every stored run with its values, timing apart: what must not depend on interruptions."""
+    with sqlite3.connect(db) as conn:
+        runs = conn.execute("SELECT run_key, kind, scenario, planner, repetition, status, reason, "
+                            "plan_status, termination, params, obstacles FROM runs").fetchall()
+        # Seconds (wall, CPU, planner time) measure the machine; everything else must match.
+        values = conn.execute("SELECT run_key, name, value FROM run_values "
+                              "WHERE name NOT LIKE '%!_s' ESCAPE '!'").fetchall()
+        steps = conn.execute("SELECT run_key, step, x, y, theta, v, w FROM steps").fetchall()
+    return sorted(runs) + sorted(values) + sorted(steps)
+
+
+@pytest.fixture(scope="module")
+def long_suite(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[tuple[object, ...]]]:
+    """A 36-run suite and the rows of an uninterrupted run of it."""
+    root = tmp_path_factory.mktemp("long")
+    suite = root / "long.toml"
     suite.write_text(SMOKE.read_text().replace("repetitions = 2", "repetitions = 6")
                      .replace('name = "smoke"', 'name = "long"'))
+    proc = harness("run", str(suite), "--out", str(root / "whole"), "-j", "2", "--quiet",
+                   "--no-report")
+    assert proc.returncode == 0, proc.stderr
+    return suite, result_rows(root / "whole" / "results.sqlite")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
+def test_an_interrupted_suite_resumes_and_loses_nothing(
+        tmp_path: Path, long_suite: tuple[Path, list[tuple[object, ...]]], sig: int) -> None:
+    suite, whole = long_suite
     out = tmp_path / "out"
     db = out / "results.sqlite"
     proc = subprocess.Popen([HARNESS, "run", str(suite), "--out", str(out), "-j", "1",
                              "--quiet", "--no-report"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.time() + 120
     while time.time() < deadline:
         time.sleep(0.3)
         if db.exists() and runs_in_safe(db) >= 3:
             break
-    proc.send_signal(signal.SIGINT)
+    # The whole process group: the driver and its worker, as a kill from a terminal would.
+    os.killpg(proc.pid, sig)
     proc.communicate(timeout=120)
     assert proc.returncode != 0
     kept = runs_in(db)
@@ -171,6 +197,7 @@ def test_an_interrupted_suite_resumes_and_loses_nothing(tmp_path: Path) -> None:
     assert f"{len(kept)} already stored, {36 - len(kept)} run now" in again.stdout
     final = runs_in(db)
     assert len(final) == 36 and set(kept) <= set(final)
+    assert result_rows(db) == whole  # every run exactly once, the same rows as one whole run
 
 
 def runs_in_safe(db: Path) -> int:

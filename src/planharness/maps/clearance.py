@@ -120,8 +120,18 @@ def clearance_lookup(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
         grid._cache["clearance_lattice"] = table
     values, h, nx, ny = table
     p = np.asarray(points, dtype=float)
-    coords = np.stack([(p[..., 1] - grid.origin[1]) / h, (p[..., 0] - grid.origin[0]) / h])
-    # Bilinear (order 1) in C; off the lattice it is 0 (cval): everything outside is occupied.
-    out = ndimage.map_coordinates(values, coords.reshape(2, -1), order=1, mode="constant",
-                                  cval=0.0, prefilter=False)
-    return np.asarray(out.reshape(p.shape[:-1]), dtype=float)
+    # Bilinear interpolation by hand: one gather of four corners beats scipy's map_coordinates
+    # (a generic spline transform) several times over at the few thousand points of a step.
+    u = (p[..., 0] - grid.origin[0]) / h
+    v = (p[..., 1] - grid.origin[1]) / h
+    inside = (u >= 0) & (u <= nx - 1) & (v >= 0) & (v <= ny - 1)
+    u = np.clip(u, 0.0, nx - 1.000001)
+    v = np.clip(v, 0.0, ny - 1.000001)
+    j, i = u.astype(np.intp), v.astype(np.intp)
+    fu, fv = u - j, v - i
+    flat = values.ravel()
+    k = i * nx + j
+    low = flat[k] + fu * (flat[k + 1] - flat[k])
+    high = flat[k + nx] + fu * (flat[k + nx + 1] - flat[k + nx])
+    # Off the lattice it is 0: everything outside the map is occupied.
+    return np.asarray(np.where(inside, low + fv * (high - low), 0.0), dtype=float)

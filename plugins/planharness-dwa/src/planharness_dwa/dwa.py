@@ -204,12 +204,19 @@ class DWA:
             self._bends_done = True
         subgoal = self.tracker.update(pose[:2], obs.grid, self.robot_radius)
         traj = rollout(pose, V, W, dt_c, self.steps)  # (n, T, 3)
+        arc = braking_rollout(pose, V, W, dt_c, self.robot)  # (n, S, 2)
         grid = obs.grid
         rr = self.robot_radius
-        # One lookup for the robot's own position and every rollout state.
-        looked = clearance_lookup(grid, np.concatenate([pose[None, :2], traj[..., :2].reshape(-1, 2)]))
+        n, T = traj.shape[:2]
+        # One lookup for the robot's own position, every rollout state and every braking arc.
+        looked = clearance_lookup(grid, np.concatenate([pose[None, :2], traj[..., :2].reshape(-1, 2),
+                                                        arc.reshape(-1, 2)]))
         here_static = float(looked[0]) - rr
-        c_static = looked[1:].reshape(traj.shape[:2]).min(axis=1) - rr  # (n,)
+        c_static = looked[1:1 + n * T].reshape(n, T).min(axis=1) - rr  # (n,)
+        if c.admissibility == "paper":  # Algorithm 2 read literally: clearance − braking distance
+            arc_static = c_static - V**2 / (2 * max(c.brake_v, 1e-9))
+        else:
+            arc_static = looked[1 + n * T:].reshape(arc.shape[:2]).min(axis=1) - rr
         m = len(obs.obstacle_radii)
         times = dt_c * np.arange(1, self.steps + 1)
         if m:
@@ -221,7 +228,7 @@ class DWA:
         else:
             c_moving = np.full(len(V), np.inf)
             here_moving = np.inf
-        arc_static, arc_moving = self._braking_clearance(obs, pose, V, W)
+        arc_moving = self._braking_gap(obs, arc)
         # A robot already inside a margin may move, as long as it does not get closer still.
         need_d = min(c.dynamic_margin, here_moving) - 1e-9
         soft = arc_static >= min(c.static_margin, here_static) - 1e-9
@@ -275,29 +282,20 @@ class DWA:
             return obs.obstacle_positions[None] + times[:, None, None] * obs.obstacle_velocities[None]
         return np.broadcast_to(obs.obstacle_positions, (len(times), *obs.obstacle_positions.shape))
 
-    def _braking_clearance(self, obs: Observation, pose: FloatArray, V: FloatArray,
-                           W: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Smallest static and moving gap (m) along each sample's braking arc, ``(n,)`` each.
+    def _braking_gap(self, obs: Observation, arc: FloatArray) -> FloatArray:
+        """Smallest gap (m) to a moving disc along each sample's braking arc ``(n, S, 2)``.
 
-        ``admissibility = "paper"`` instead reads Algorithm 2 literally: the rollout's static
-        clearance minus the braking distance ``v²/2v̇_b`` (moving discs as in the arc check).
+        The static side of the braking-arc check (SPEC §7 Reading) comes from the shared
+        clearance lookup in :meth:`compute_command`; ``admissibility = "paper"`` reads
+        Algorithm 2 literally there (rollout clearance minus the braking distance v²/2v̇_b).
         """
-        c = self.config
-        rr = self.robot_radius
-        arc = braking_rollout(pose, V, W, c.predict_dt, self.robot)  # (n, S, 2)
-        if c.admissibility == "paper":
-            traj = rollout(pose, V, W, c.predict_dt, self.steps)
-            reach = V**2 / (2 * max(c.brake_v, 1e-9))
-            static = clearance_lookup(obs.grid, traj[..., :2]).min(axis=1) - rr - reach
-        else:
-            static = clearance_lookup(obs.grid, arc).min(axis=1) - rr
         if not len(obs.obstacle_radii):
-            return static, np.full(len(V), np.inf)
+            return np.full(arc.shape[0], np.inf)
         # Against the discs every second step (0.2 s): they move at most ~0.2 m in that time.
-        times = c.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
+        times = self.config.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
         P = self._obstacles_at(obs, times)
-        gaps = _distance(arc[:, ::2, None, :], P[None]) - obs.obstacle_radii - rr
-        return static, gaps.min(axis=(1, 2))
+        gaps = _distance(arc[:, ::2, None, :], P[None]) - obs.obstacle_radii - self.robot_radius
+        return np.asarray(gaps.min(axis=(1, 2)), dtype=float)
 
     def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, times: FloatArray,
               gaps: FloatArray) -> FloatArray:
