@@ -195,11 +195,13 @@ class MetaheuristicPlanner:
 
         repair_stats = {"tests": 0, "repaired": 0}
 
-        def repair_packs(which: np.ndarray, write_back: bool) -> None:
+        def repair_packs(which: np.ndarray, write_back: bool, search: bool = False) -> None:
             best_x, _ = optimizer.best()
             for p in which.tolist():
+                if search and np.isfinite(archive.best()):
+                    break  # the costly search stops at its first success
                 candidate = enc.decode(best_x[p][None])[0]
-                fixed, tests = corner_detour(grid, candidate)
+                fixed, tests = corner_detour(grid, candidate, search=search)
                 repair_stats["tests"] += tests
                 if fixed is None:
                     continue
@@ -229,7 +231,10 @@ class MetaheuristicPlanner:
         if feasible_history:
             feasible_history[-1] = archive.best()
         if c.repair != "none" and not np.isfinite(archive.best()):
+            # The last attempt: the greedy detour, then with the corner search (mazes).
             repair_packs(np.argsort(result.pack_best_f), write_back=False)
+            if not np.isfinite(archive.best()):
+                repair_packs(np.argsort(result.pack_best_f), write_back=False, search=True)
         repaired, repair_tests = repair_stats["repaired"], repair_stats["tests"]
         rows = [(it, ev, f, fl if np.isfinite(fl) else np.nan)
                 for (it, ev, f), fl in zip(result.history, feasible_history, strict=True)]

@@ -3,7 +3,10 @@
 A cheap local repair for the best infeasible candidate of a search: nodes inside obstacles move
 to the nearest free cell centroid, then each blocked segment ``p -> q`` gets a detour through the
 convex obstacle corner ``c`` minimising ``|pc| + |cq|`` with both legs free; if no single corner
-works, the best corner visible from ``p`` is inserted and the repair goes on from there.
+works, the best corner visible from ``p`` is inserted and the repair goes on from there. That
+greedy step walks into dead ends in mazes, so the last attempt of a search (``search=True``)
+first looks for a chain of corners from ``p`` to ``q`` by best-first search (A* over the corners,
+at most :data:`SEARCH_EXPANSIONS` expansions, visibility tested lazily).
 """
 
 from __future__ import annotations
@@ -30,8 +33,59 @@ def _nearest_free(grid: OccupancyGrid, points: np.ndarray) -> np.ndarray:
     return out
 
 
-def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple[Path | None, int]:
-    """Repair ``path (k, 2)``; returns the repaired path (or ``None``) and segment tests spent."""
+#: Corner expansions the best-first detour may spend on one blocked segment.
+SEARCH_EXPANSIONS = 48
+
+
+def corner_chain(grid: OccupancyGrid, p: np.ndarray, q: np.ndarray, corners: np.ndarray,
+                 allowed: np.ndarray, max_expansions: int = SEARCH_EXPANSIONS
+                 ) -> tuple[list[int] | None, int]:
+    """Indices of corners leading from ``p`` to ``q`` by free segments (A* on Euclidean length,
+    the straight distance to ``q`` as heuristic), or ``None`` within the expansion budget."""
+    import heapq
+
+    tests = 0
+    h = np.linalg.norm(corners - q, axis=1)
+    g_best = np.full(len(corners), np.inf)
+    parent = np.full(len(corners), -2)  # -1: reached from p
+    heap: list[tuple[float, float, int]] = [(float(np.linalg.norm(q - p)), 0.0, -1)]
+    closed = np.zeros(len(corners), dtype=bool)
+    for _ in range(max_expansions):
+        if not heap:
+            return None, tests
+        _, g, u = heapq.heappop(heap)
+        if u >= 0 and closed[u]:
+            continue
+        x = p if u < 0 else corners[u]
+        if u >= 0:
+            closed[u] = True
+            tests += 1
+            if segments_free(grid, x[None], q[None])[0]:
+                chain = [u]
+                while parent[chain[-1]] >= 0:
+                    chain.append(int(parent[chain[-1]]))
+                return chain[::-1], tests
+        idx = np.flatnonzero(allowed & ~closed)
+        if len(idx) == 0:
+            continue
+        free = segments_free(grid, np.repeat(x[None], len(idx), 0), corners[idx])
+        tests += len(idx)
+        for i in idx[free].tolist():
+            g_new = g + float(np.linalg.norm(corners[i] - x))
+            if g_new < g_best[i]:
+                g_best[i], parent[i] = g_new, u
+                heapq.heappush(heap, (g_new + float(h[i]), g_new, i))
+    return None, tests
+
+
+def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64, *, search: bool = False
+                  ) -> tuple[Path | None, int]:
+    """Repair ``path (k, 2)``; returns the repaired path (or ``None``) and segment tests spent.
+
+    ``search`` adds the best-first corner chain for a segment no single corner detours (the
+    planner uses it for its last attempt only: it costs up to :data:`SEARCH_EXPANSIONS` times
+    the corners in segment tests per blocked segment).
+    """
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     nodes = np.vstack([path[:1], _nearest_free(grid, path[1:-1]), path[-1:]])
     corners = convex_corners_world(grid)
@@ -73,6 +127,17 @@ def corner_detour(grid: OccupancyGrid, path: Path, max_steps: int = 64) -> tuple
             out.extend([corners[i], q])
             todo.pop(0)
             continue
+        # A full chain of corners resolves this segment for good, so it may reuse corners
+        # (a candidate that doubles back needs them twice; pruning removes the loop later).
+        chain, t = (corner_chain(grid, p, q, corners, np.ones(len(corners), dtype=bool))
+                    if search else (None, 0))
+        tests += t
+        if chain is not None:
+            out.extend([*corners[chain], q])
+            todo.pop(0)
+            continue
+        # Out of expansions (open rooms have hundreds of corners): step to the best corner
+        # visible from p and go on from there, each corner at most once.
         step = from_p & ~used
         if not step.any():
             return None, tests
