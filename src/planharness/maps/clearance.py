@@ -116,7 +116,10 @@ def clearance_lookup(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
         xs, ys = x0 + np.arange(nx) * h, y0 + np.arange(ny) * h
         gx, gy = np.meshgrid(xs, ys)  # (ny, nx)
         values = clearance(grid, np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(ny, nx)
-        table = (values, h, nx, ny)
+        # A ring of zeros around the lattice: off the map is occupied, so a point outside reads
+        # 0 after clipping into the ring, with no mask (the border's own clearance is 0 too).
+        values = np.pad(values, 1)
+        table = (values, h, nx + 2, ny + 2)
         grid._cache["clearance_lattice"] = table
     values, h, nx, ny = table
     p = np.asarray(points, dtype=float)
@@ -124,14 +127,13 @@ def clearance_lookup(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
     # (a generic spline transform) several times over at the few thousand points of a step.
     u = (p[..., 0] - grid.origin[0]) / h
     v = (p[..., 1] - grid.origin[1]) / h
-    inside = (u >= 0) & (u <= nx - 1) & (v >= 0) & (v <= ny - 1)
-    u = np.clip(u, 0.0, nx - 1.000001)
-    v = np.clip(v, 0.0, ny - 1.000001)
-    j, i = u.astype(np.intp), v.astype(np.intp)
+    # Into [-1, n - 2]: -1 is the zero ring (indices shift by one below), so no mask is needed.
+    np.clip(u, -1.0, nx - 2.000001, out=u)
+    np.clip(v, -1.0, ny - 2.000001, out=v)
+    j, i = np.floor(u), np.floor(v)
     fu, fv = u - j, v - i
     flat = values.ravel()
-    k = i * nx + j
+    k = (i.astype(np.intp) + 1) * nx + (j.astype(np.intp) + 1)
     low = flat[k] + fu * (flat[k + 1] - flat[k])
     high = flat[k + nx] + fu * (flat[k + nx + 1] - flat[k + nx])
-    # Off the lattice it is 0: everything outside the map is occupied.
-    return np.asarray(np.where(inside, low + fv * (high - low), 0.0), dtype=float)
+    return np.asarray(low + fv * (high - low), dtype=float)

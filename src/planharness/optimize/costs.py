@@ -52,12 +52,17 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     u = a[..., 0, None] + d[..., 0, None] * t  # (n, k-1, S)
     v = a[..., 1, None] + d[..., 1, None] * t
     width = grid.width + 2
-    # Clip into the padded ring (off-map points count as occupied), then floor by truncation.
-    u = np.clip(u, -0.5, grid.width + 0.5) + 1.0
-    v = np.clip(v, -0.5, grid.height + 0.5) + 1.0
-    idx = v.astype(np.intp) * width + u.astype(np.intp)
+    # Clip into the padded ring (off-map points count as occupied), then floor by truncation;
+    # in place, since this runs once per iteration on every piece of every path.
+    np.clip(u, -0.5, grid.width + 0.5, out=u)
+    np.clip(v, -0.5, grid.height + 0.5, out=v)
+    u += 1.0
+    v += 1.0
+    idx = v.astype(np.intp)
+    idx *= width
+    idx += u.astype(np.intp)
     inside = grid.padded().ravel()[idx]
-    per_segment = inside.mean(axis=2) * seg_len
+    per_segment = np.count_nonzero(inside, axis=2) / S * seg_len
     return np.asarray(per_segment.sum(axis=1) * grid.resolution, dtype=float)
 
 

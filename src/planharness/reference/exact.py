@@ -191,7 +191,9 @@ class Exact:
         cached = "visibility_graph" in query.grid._cache
         graph = visibility_graph(query.grid)
         path, length, tests = shortest_path(query.grid, query.start, query.goal)
-        total_tests = tests + (0 if cached else graph.segment_tests)
+        # The work of a cold query, whether or not this process had the graph cached: a run's
+        # counters must not depend on which worker ran it before.
+        total_tests = tests + graph.segment_tests
         extra = {"corners": float(len(graph.corners)), "graph_edges": float(len(graph.edges)),
                  "graph_cached": float(cached), "wall_build_and_query_s": time.perf_counter() - t0}
         if path is None:

@@ -62,10 +62,11 @@ class DWAConfig:
     static_margin: float = field(default=0.1, metadata={
         "doc": "m kept from static obstacles",
         "reading": "not in the paper; LOCAL-PLANNING.md §5: 0.1 m, else the robot clips corners"})
-    dynamic_margin: float = field(default=0.3, metadata={
+    dynamic_margin: float = field(default=0.4, metadata={
         "doc": "m kept from moving discs",
-        "reading": "not in the paper; 0.3 m (LOCAL-PLANNING.md suggests about 0.2; on the timed "
-                   "paper scenarios 0.3 m lifted IDWA from 22/30 to 29/30 with three discs)"})
+        "reading": "not in the paper; 0.4 m (LOCAL-PLANNING.md suggests about 0.2). On the timed "
+                   "paper scenarios, IDBO+IDWA with one disc: 0.3 m gave 94/100 seeds 0-99 and "
+                   "97/100 held-out seeds 100-199, 0.4 m 100/100 and 97/100"})
     admissibility: Literal["braking-arc", "paper"] = field(default="braking-arc", metadata={
         "doc": "braking-arc: the stopping arc must be collision-free; paper: clearance > v²/2v̇_b",
         "reading": "SPEC §7: braking distance (5.6 m) exceeds the 3 s rollout (4.5 m); check the "
