@@ -51,8 +51,15 @@ def metric_figure(df: pd.DataFrame, metric: str, *, label: str = "",
             sns.boxplot(data=d, x="planner", y="value", hue="planner", order=present,
                         hue_order=present, palette=colors, ax=ax, fliersize=0, width=0.6,
                         legend=False)
-            sns.stripplot(data=d, x="planner", y="value", order=present, color="0.25", size=2.5,
-                          alpha=0.6, jitter=0.2, ax=ax)
+            # seaborn jitters with numpy's global generator: seed it for this call only, so
+            # the same results draw the same figure (and the caller's state is left alone).
+            state = np.random.get_state()  # noqa: NPY002 - seaborn reads the legacy global
+            np.random.seed(0)  # noqa: NPY002 - ditto
+            try:
+                sns.stripplot(data=d, x="planner", y="value", order=present, color="0.25",
+                              size=2.5, alpha=0.6, jitter=0.2, ax=ax)
+            finally:
+                np.random.set_state(state)  # noqa: NPY002 - ditto
         ax.set_title(scenario, fontsize=10)
         ax.set_xlabel("")
         ax.set_ylabel(label or metric)
