@@ -30,15 +30,28 @@ def rows(out: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     return df.reset_index(drop=True), steps.reset_index(drop=True)
 
 
+#: Plus OMPL, whose planner forks a child per plan: dask's worker processes are daemonic.
+OMPL_PLANNER = """
+[[planner]]
+id = "rrtstar"
+plugin = "ompl-rrtstar"
+budget = { max_iterations = 500 }
+scenarios = ["dense"]
+"""
+
+
 @pytest.mark.parametrize("executor,workers", [("process", 2), ("dask", 2)])
 def test_results_do_not_depend_on_the_executor(tmp_path: Path, executor: str, workers: int) -> None:
     registry = load_registry()
-    suite = load_suite(SMOKE, registry)
+    path = tmp_path / "smoke.toml"
+    path.write_text(SMOKE.read_text().replace("[report]", OMPL_PLANNER + "\n[report]"))
+    suite = load_suite(path, registry)
     one = run_suite(suite, registry, tmp_path / "one", executor="process", workers=1,
                     show_progress=False)
     other = run_suite(suite, registry, tmp_path / "other", executor=executor, workers=workers,
                       show_progress=False)
-    assert one.done == other.done == 12 and not one.lost and not other.lost
+    assert one.done == other.done == 14 and not one.lost and not other.lost
+    assert one.failed == other.failed == 0
     a, a_steps = rows(tmp_path / "one")
     b, b_steps = rows(tmp_path / "other")
     pd.testing.assert_frame_equal(a, b)

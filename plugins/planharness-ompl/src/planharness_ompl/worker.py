@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import time
 import traceback
@@ -147,24 +148,52 @@ def _child(job: OmplJob, conn: Any) -> None:
 
 
 def run_in_child(job: OmplJob) -> OmplOutcome:
-    """Plan ``job`` in a forked child and return its outcome (an error outcome if it died)."""
-    ctx = multiprocessing.get_context("fork")
-    receiver, sender = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(job, sender), daemon=True)
-    proc.start()
+    """Plan ``job`` in a forked child and return its outcome (an error outcome if it died).
+
+    A bare ``os.fork``, not ``multiprocessing.Process``: the workers of a dask cluster are
+    daemonic processes, and multiprocessing refuses to start children of daemons.
+    """
+    receiver, sender = multiprocessing.Pipe(duplex=False)
+    pid = os.fork()
+    if pid == 0:  # the child: plan, send, and leave without running the parent's cleanup
+        try:
+            receiver.close()
+            _child(job, sender)
+        finally:
+            os._exit(1)
     sender.close()
     limit = (job.max_time_s or 0.0) + GRACE_S if job.max_time_s else None
+    killed = False
     try:
         if receiver.poll(limit):
             outcome: OmplOutcome = receiver.recv()
         else:
-            proc.kill()
+            os.kill(pid, signal.SIGKILL)
+            killed = True
             outcome = OmplOutcome(ok=False, error=f"OMPL child ran past its budget by {GRACE_S} s")
     except EOFError:
-        outcome = OmplOutcome(ok=False, error=f"OMPL child died (exit code {proc.exitcode})")
+        outcome = OmplOutcome(ok=False, error="OMPL child died")
     finally:
-        proc.join(timeout=5)
+        exitcode = _reap(pid, killed)
         receiver.close()
-    if not outcome.ok and proc.exitcode not in (0, None) and not outcome.error:
-        outcome.error = f"OMPL child exited with code {proc.exitcode}"
+    if not outcome.ok and exitcode not in (0, None) and not outcome.error:
+        outcome.error = f"OMPL child exited with code {exitcode}"
+    if outcome.error == "OMPL child died":
+        outcome.error = f"OMPL child died (exit code {exitcode})"
     return outcome
+
+
+def _reap(pid: int, killed: bool, wait_s: float = 5.0) -> int | None:
+    """Wait for the child (killing it if it lingers) and return its exit code."""
+    deadline = time.perf_counter() + wait_s
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return os.waitstatus_to_exitcode(status)
+        if time.perf_counter() > deadline and not killed:
+            os.kill(pid, signal.SIGKILL)
+            killed = True
+            deadline = time.perf_counter() + wait_s
+        elif time.perf_counter() > deadline:
+            return None
+        time.sleep(0.005)
