@@ -17,6 +17,7 @@ from planharness.metrics.episode import episode_metrics
 from planharness.planning.budget import Budget
 from planharness.planning.query import PlanningQuery
 from planharness.planning.solve import GlobalOutcome, solve_global
+from planharness.scenarios.obstacles import MovingObstacle
 from planharness.scenarios.scenario import Scenario
 from planharness.seeds import planner_rng, stable_int
 from planharness.sim.episode import EpisodeResult, run_episode
@@ -33,6 +34,8 @@ class PipelineOutcome:
     global_plan: GlobalOutcome
     episode: EpisodeResult | None
     metrics: dict[str, Any]
+    #: This seed's realised moving obstacles (empty without a feasible global plan).
+    obstacles: tuple[MovingObstacle, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         g = self.global_plan.as_dict()
@@ -55,4 +58,4 @@ def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, se
     obstacles = scenario.realise(environment_rng(seed, scenario.id, repetition), plan.path)
     episode = run_episode(scenario, local_planner, plan.path, obstacles,
                           planner_rng(seed, local_id, repetition))
-    return PipelineOutcome(plan, episode, episode_metrics(episode))
+    return PipelineOutcome(plan, episode, episode_metrics(episode), obstacles)

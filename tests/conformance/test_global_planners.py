@@ -15,7 +15,6 @@ from planharness.testing.checks import check_declares_contract
 
 REGISTRY = load_registry()
 GLOBAL = [e.id for e in REGISTRY.planners if e.item.specs.kind == "global"]
-NO_SETUP = {"check_config_builds_from_defaults", "check_pickles"}
 
 
 @pytest.mark.parametrize("check", GLOBAL_CHECKS, ids=lambda c: c.__name__)
@@ -23,10 +22,7 @@ NO_SETUP = {"check_config_builds_from_defaults", "check_pickles"}
 def test_global_planner_check(pid: str, check: object) -> None:
     cls = REGISTRY.planner(pid)
     check_declares_contract(cls, "global")
-    if check.__name__ in NO_SETUP:  # type: ignore[attr-defined]
-        check(cls)  # type: ignore[operator]
-    else:
-        check(cls, default_setup(cls))  # type: ignore[operator]
+    check(cls, default_setup(cls))  # type: ignore[operator]
 
 
 @pytest.mark.parametrize("pid", GLOBAL)

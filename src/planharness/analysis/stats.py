@@ -54,13 +54,18 @@ def metric_values(df: pd.DataFrame, metric: str) -> pd.Series:
 def summarise(df: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
     """Per (kind, scenario, planner, metric): n, mean, std, median, q1, q3, iqr, plus the
     planner's success rate and failed-run count on that scenario."""
+    # The counted values of every metric, once for the whole frame (not once per group).
+    wanted = [m for m in dict.fromkeys((*RATE_METRICS, *metrics)) if m in df]
+    counted = pd.DataFrame({m: metric_values(df, m) for m in wanted}, index=df.index)
     rows = []
     for (kind, scenario, planner), g in df.groupby(["kind", "scenario", "planner"], sort=True):
+        values = counted.loc[g.index]
         rate_col = "success" if kind == "pipeline" else "feasible"
-        rate = float(metric_values(g, rate_col).mean()) if rate_col in g else math.nan
+        rate = float(values[rate_col].mean()) if rate_col in values else math.nan
         failed = int((g["status"] != "ok").sum())
         for metric in metrics:
-            x = metric_values(g, metric).dropna().to_numpy()
+            x = (values[metric].dropna().to_numpy() if metric in values
+                 else np.zeros(0))
             q1, med, q3 = (np.percentile(x, [25, 50, 75]) if len(x) else (math.nan,) * 3)
             std = float(x.std(ddof=1)) if len(x) > 1 else math.nan
             if len(x) > 1 and std < 1e-12 * max(1.0, abs(float(x.mean()))):

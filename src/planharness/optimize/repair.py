@@ -11,6 +11,8 @@ at most :data:`SEARCH_EXPANSIONS` expansions, visibility tested lazily).
 
 from __future__ import annotations
 
+import heapq
+
 import numpy as np
 from scipy import ndimage
 
@@ -42,8 +44,6 @@ def corner_chain(grid: OccupancyGrid, p: np.ndarray, q: np.ndarray, corners: np.
                  ) -> tuple[list[int] | None, int]:
     """Indices of corners leading from ``p`` to ``q`` by free segments (A* on Euclidean length,
     the straight distance to ``q`` as heuristic), or ``None`` within the expansion budget."""
-    import heapq
-
     tests = 0
     h = np.linalg.norm(corners - q, axis=1)
     g_best = np.full(len(corners), np.inf)
@@ -70,11 +70,15 @@ def corner_chain(grid: OccupancyGrid, p: np.ndarray, q: np.ndarray, corners: np.
             continue
         free = segments_free(grid, np.repeat(x[None], len(idx), 0), corners[idx])
         tests += len(idx)
-        for i in idx[free].tolist():
-            g_new = g + float(np.linalg.norm(corners[i] - x))
-            if g_new < g_best[i]:
-                g_best[i], parent[i] = g_new, u
-                heapq.heappush(heap, (g_new + float(h[i]), g_new, i))
+        # Relax every visible corner at once; only the heap pushes are one by one.
+        seen = idx[free]
+        g_new = g + np.linalg.norm(corners[seen] - x, axis=1)
+        better = g_new < g_best[seen]
+        seen, g_new = seen[better], g_new[better]
+        g_best[seen], parent[seen] = g_new, u
+        for i, gi, fi in zip(seen.tolist(), g_new.tolist(), (g_new + h[seen]).tolist(),
+                             strict=True):
+            heapq.heappush(heap, (fi, gi, i))
     return None, tests
 
 

@@ -20,7 +20,13 @@ import numpy as np
 import pandas as pd
 
 from planharness.errors import UserError
-from planharness.runner.runspec import RunRecord, RunSpec, canonical, planner_description
+from planharness.runner.runspec import (
+    RunRecord,
+    RunSpec,
+    canonical,
+    planner_description,
+    scenario_description,
+)
 from planharness.scenarios.scenario import Scenario
 
 SCHEMA_VERSION = 1
@@ -149,8 +155,6 @@ class ResultStore:
                                   ((r.run_key, n) for n, r in enumerate(runs)))
 
     def put_scenario(self, scenario: Scenario, optimum: float | None) -> None:
-        from planharness.runner.runspec import scenario_description
-
         g = scenario.grid
         with self.conn:
             self.conn.execute(

@@ -11,7 +11,9 @@ from __future__ import annotations
 import json
 import shutil
 import time
+from collections.abc import Iterator
 from concurrent.futures import Future, as_completed
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -141,9 +143,9 @@ def _put_meta(store: ResultStore, suite: SuiteSpec) -> None:
 
 
 class _Bar:
-    """A rich progress bar (runs done, failed, time left), or nothing when not wanted."""
+    """The progress bar's handle: ``advance`` after each finished run (a no-op when hidden)."""
 
-    def __init__(self, progress: Any, task: Any) -> None:
+    def __init__(self, progress: Any = None, task: Any = None) -> None:
         self.progress, self.task = progress, task
 
     def advance(self, failed: int) -> None:
@@ -151,32 +153,25 @@ class _Bar:
             self.progress.update(self.task, advance=1, failed=failed)
 
 
-class _progress:  # lower-case: reads like contextlib's helpers at the call site
-    def __init__(self, show: bool, total: int, already: int) -> None:
-        self.show, self.total, self.already = show, total, already
-        self.progress: Any = None
+@contextmanager
+def _progress(show: bool, total: int, already: int) -> Iterator[_Bar]:
+    """A rich progress bar on stderr: runs done, failed, elapsed and time left."""
+    if not show:
+        yield _Bar()
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
-    def __enter__(self) -> _Bar:
-        if not self.show:
-            return _Bar(None, None)
-        from rich.console import Console
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
-        self.progress = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(),
-                                 TextColumn("failed {task.fields[failed]}"),
-                                 TextColumn("elapsed"), TimeElapsedColumn(), TextColumn("left"),
-                                 TimeRemainingColumn(), console=Console(stderr=True))
-        self.progress.start()
-        task = self.progress.add_task("runs", total=self.total, completed=self.already, failed=0)
-        return _Bar(self.progress, task)
-
-    def __exit__(self, *exc: object) -> None:
-        if self.progress is not None:
-            self.progress.stop()
+    progress = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(),
+                        TextColumn("failed {task.fields[failed]}"), TextColumn("elapsed"),
+                        TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+                        console=Console(stderr=True))
+    with progress:
+        yield _Bar(progress, progress.add_task("runs", total=total, completed=already, failed=0))

@@ -132,20 +132,22 @@ def run_one(spec: RunSpec) -> RunRecord:
     return record
 
 
-def _global_values(outcome: GlobalOutcome, prefix: str = "") -> dict[str, float | None]:
-    return {f"{prefix}raw_length": _num(outcome.raw_length) if len(outcome.raw_path) else None,
-            f"{prefix}raw_turns": float(outcome.raw_turns),
-            f"{prefix}evaluations": float(outcome.n_evaluations),
-            f"{prefix}iterations": float(outcome.n_iterations),
-            f"{prefix}planning_time_s": outcome.wall_s,
-            f"{prefix}postprocess_s": outcome.postprocess_s,
-            f"{prefix}postprocess_segment_tests": float(outcome.postprocess_segment_tests)}
-
-
-def _check_global(spec: RunSpec, outcome: GlobalOutcome, record: RunRecord) -> None:
-    """Fail the record for a crash, an invalid path or a budget overrun."""
+def _record_global(spec: RunSpec, outcome: GlobalOutcome, record: RunRecord,
+                   prefix: str = "") -> None:
+    """Store a global plan's paths, figures and history; fail the record for a crash, an
+    invalid path or a budget overrun."""
     record.text["plan_status"] = outcome.status.value
     record.text["message"] = outcome.message
+    record.arrays["raw_path"] = np.asarray(outcome.raw_path, dtype=float)
+    record.arrays["path"] = np.asarray(outcome.path, dtype=float)
+    record.values.update({
+        f"{prefix}raw_length": _num(outcome.raw_length) if len(outcome.raw_path) else None,
+        f"{prefix}raw_turns": float(outcome.raw_turns),
+        f"{prefix}evaluations": float(outcome.n_evaluations),
+        f"{prefix}iterations": float(outcome.n_iterations),
+        f"{prefix}planning_time_s": outcome.wall_s,
+        f"{prefix}postprocess_s": outcome.postprocess_s,
+        f"{prefix}postprocess_segment_tests": float(outcome.postprocess_segment_tests)})
     if outcome.status.failed:
         record.status, record.reason = "failed", f"{outcome.status.value}: {outcome.message}"
         return
@@ -158,18 +160,14 @@ def _check_global(spec: RunSpec, outcome: GlobalOutcome, record: RunRecord) -> N
                                           h.best_feasible_length]).astype(float)
 
 
-
 def _plan(spec: RunSpec, scenario: Scenario, registry: PluginRegistry, planner: Any,
           record: RunRecord) -> None:
     g = spec.global_planner
     query = PlanningQuery(scenario.grid, scenario.start, scenario.goal, scenario.robot.radius)
     outcome = solve_global(planner, query, g.budget, planner_rng(spec.seed, g.id, spec.repetition),
                            postprocess=g.postprocess, planner_id=g.id)
-    _check_global(spec, outcome, record)
-    record.values.update(_global_values(outcome))
+    _record_global(spec, outcome, record)
     record.values["feasible"] = float(outcome.feasible)
-    record.arrays["raw_path"] = np.asarray(outcome.raw_path, dtype=float)
-    record.arrays["path"] = np.asarray(outcome.path, dtype=float)
     wanted = spec.metrics
     for entry in registry.metrics:
         if wanted is not None and entry.id not in wanted:
@@ -189,21 +187,16 @@ def _pipeline(spec: RunSpec, scenario: Scenario, global_planner: Any, local_plan
                        local_id=loc.id, budget=g.budget, postprocess=g.postprocess,
                        repetition=spec.repetition)
     plan = out.global_plan
-    _check_global(spec, plan, record)
-    record.values.update(_global_values(plan, prefix="global_"))
+    _record_global(spec, plan, record, prefix="global_")
     record.values["global_length"] = _num(plan.length) if plan.feasible else None
     record.values["global_turns"] = float(plan.turns)
-    record.arrays["raw_path"] = np.asarray(plan.raw_path, dtype=float)
-    record.arrays["path"] = np.asarray(plan.path, dtype=float)
     m = out.metrics
     record.text["termination"] = str(m.get("termination", ""))
     if m.get("message"):
         record.text["message"] = str(m["message"])
-    for key in ("success", "collisions", "min_clearance_static", "min_clearance_moving",
-                "min_clearance", "length", "time_s", "time_steps", "turns", "heading_change",
-                "mean_abs_omega", "step_time_mean_s", "step_time_p95_s"):
-        if key in m:
-            record.values[key] = _num(m[key])
+    # Every numeric episode metric (metrics.episode defines them); the strings went to text.
+    record.values.update({k: _num(v) for k, v in m.items()
+                          if v is None or isinstance(v, bool | int | float)})
     if m.get("termination") == "planner_error" and record.status == "ok":
         record.status, record.reason = "failed", f"local planner error: {m.get('message', '')}"
     ep = out.episode
@@ -215,13 +208,4 @@ def _pipeline(spec: RunSpec, scenario: Scenario, global_planner: Any, local_plan
     record.steps = {"t": s.t, "x": s.pose[:, 0], "y": s.pose[:, 1], "theta": s.pose[:, 2],
                     "v": s.v, "w": s.w, "clearance_static": s.clearance_static,
                     "clearance_moving": s.clearance_moving, "plan_s": s.plan_s}
-    obstacles = scenario.realise(_environment(spec, scenario), plan.path)
-    record.obstacles = [{"position": list(o.position), "velocity": list(o.velocity),
-                         "radius": o.radius, "mode": o.mode,
-                         "to": list(o.to) if o.to is not None else None} for o in obstacles]
-
-
-def _environment(spec: RunSpec, scenario: Scenario) -> np.random.Generator:
-    from planharness.pipeline import environment_rng
-
-    return environment_rng(spec.seed, scenario.id, spec.repetition)
+    record.obstacles = [dataclasses.asdict(o) for o in out.obstacles]

@@ -10,7 +10,8 @@ one line::
         check_global_planner(MyPlanner)
 
 Each check is also a function of its own (``GLOBAL_CHECKS``, ``LOCAL_CHECKS``), for
-``pytest.mark.parametrize``. ``tests/conformance/`` runs them over every registered planner.
+``pytest.mark.parametrize``: a global check is ``check(cls, setup)``, a local one
+``check(cls)``. ``tests/conformance/`` runs them over every registered planner.
 """
 
 from __future__ import annotations
@@ -79,7 +80,7 @@ def check_declares_contract(cls: type[Any], kind: str) -> None:
         raise PlannerCheckError("Config is not a dataclass")
 
 
-def check_config_builds_from_defaults(cls: type[Any]) -> None:
+def check_config_builds_from_defaults(cls: type[Any], setup: CheckSetup | None = None) -> None:
     """``cls.Config()`` needs no arguments and ``cls(config)`` does no work that can fail."""
     try:
         cls(cls.Config())
@@ -87,7 +88,7 @@ def check_config_builds_from_defaults(cls: type[Any]) -> None:
         raise PlannerCheckError(f"cls(cls.Config()) raised {type(exc).__name__}: {exc}") from None
 
 
-def check_pickles(cls: type[Any]) -> None:
+def check_pickles(cls: type[Any], setup: CheckSetup | None = None) -> None:
     """The planner and its config pickle, so runs reach worker processes and dask."""
     try:
         config = pickle.loads(pickle.dumps(cls.Config()))
@@ -182,10 +183,7 @@ def check_global_planner(cls: type[Any], setup: CheckSetup | None = None) -> Non
         raise PlannerCheckError(f"{cls.__name__}: {exc}") from None
     for check in GLOBAL_CHECKS:
         try:
-            if check in (check_config_builds_from_defaults, check_pickles):
-                check(cls)
-            else:
-                check(cls, setup)
+            check(cls, setup)
         except PlannerCheckError as exc:
             failures.append(f"{check.__name__}: {exc}")
     if failures:
