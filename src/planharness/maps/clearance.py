@@ -98,42 +98,70 @@ def clearance_lookup(grid: OccupancyGrid, points: FloatArray) -> FloatArray:
 
     The lattice (spacing ``h`` = a twentieth of a cell, coarser on very large maps so that it has
     at most :data:`LATTICE_MAX_POINTS` points) is computed once per grid with :func:`clearance`
-    and cached. Clearance is 1-Lipschitz, so the error is below ``h / 2``; away from obstacle
-    corners, where the distance is piecewise linear, it is far smaller. For local planners,
-    which need thousands of clearances per control step.
+    and cached. Clearance is 1-Lipschitz, so the error is at most ``h/√2``, and that only as an
+    under-estimate (on the ridges between obstacles). It over-estimates, the unsafe side, by at
+    most ``(1 − 1/√2)/2 · h`` (0.15 h), near obstacle corners, while they are lattice points (h a
+    twentieth of a cell, not coarsened); on the paper maps 0.007 m. For local planners, which
+    need thousands of clearances per control step.
 
     Parameters
     ----------
     points : (..., 2) float
     """
+    p = np.asarray(points, dtype=float)
+    return clearance_lookup_xy(grid, p[..., 0], p[..., 1])
+
+
+def clearance_lookup_xy(grid: OccupancyGrid, x: FloatArray, y: FloatArray) -> FloatArray:
+    """:func:`clearance_lookup` of the points ``(x, y)``, coordinates given as two arrays of one
+    shape (as a caller that builds them separately has them): no stacking, no copy.
+    """
     table = grid._cache.get("clearance_lattice")
     if table is None:
-        x0, x1, y0, y1 = grid.extent
-        h = grid.resolution / 20
-        while ((x1 - x0) / h + 1) * ((y1 - y0) / h + 1) > LATTICE_MAX_POINTS:
-            h *= 1.5
-        nx, ny = round((x1 - x0) / h) + 1, round((y1 - y0) / h) + 1
-        xs, ys = x0 + np.arange(nx) * h, y0 + np.arange(ny) * h
-        gx, gy = np.meshgrid(xs, ys)  # (ny, nx)
-        values = clearance(grid, np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(ny, nx)
-        # A ring of zeros around the lattice: off the map is occupied, so a point outside reads
-        # 0 after clipping into the ring, with no mask (the border's own clearance is 0 too).
-        values = np.pad(values, 1)
-        table = (values, h, nx + 2, ny + 2)
+        table = _lattice(grid)
         grid._cache["clearance_lattice"] = table
-    values, h, nx, ny = table
-    p = np.asarray(points, dtype=float)
-    # Bilinear interpolation by hand: one gather of four corners beats scipy's map_coordinates
-    # (a generic spline transform) several times over at the few thousand points of a step.
-    u = (p[..., 0] - grid.origin[0]) / h
-    v = (p[..., 1] - grid.origin[1]) / h
-    # Into [-1, n - 2]: -1 is the zero ring (indices shift by one below), so no mask is needed.
-    np.clip(u, -1.0, nx - 2.000001, out=u)
-    np.clip(v, -1.0, ny - 2.000001, out=v)
+    corners, h, u_max, v_max, row = table
+    # Bilinear interpolation by hand: one gather of each cell's four corners beats scipy's
+    # map_coordinates (a generic spline transform) several times over at the few thousand
+    # points of a control step. u and v stay separate 1-D operands: numpy broadcasting over a
+    # trailing axis of 2 is several times slower.
+    u = (x - grid.origin[0]) / h
+    v = (y - grid.origin[1]) / h
+    # Into [-1, n - 1): -1 is the zero ring, so a point off the map reads 0 with no mask. Two
+    # ufuncs: np.clip's Python wrapper costs more than the clipping at a few hundred points.
+    np.minimum(np.maximum(u, -1.0, out=u), u_max, out=u)
+    np.minimum(np.maximum(v, -1.0, out=v), v_max, out=v)
     j, i = np.floor(u), np.floor(v)
     fu, fv = u - j, v - i
-    flat = values.ravel()
-    k = (i.astype(np.intp) + 1) * nx + (j.astype(np.intp) + 1)
-    low = flat[k] + fu * (flat[k + 1] - flat[k])
-    high = flat[k + nx] + fu * (flat[k + nx + 1] - flat[k + nx])
+    k = i.astype(np.intp) * row
+    k += j.astype(np.intp)
+    k += row + 1  # lattice cell (i, j) is row i + 1, column j + 1 of the ring-padded table
+    c = np.take(corners, k, axis=0)  # (..., 4); np.take, not c[k]: several times faster
+    low = c[..., 0] + fu * (c[..., 1] - c[..., 0])
+    high = c[..., 2] + fu * (c[..., 3] - c[..., 2])
     return np.asarray(low + fv * (high - low), dtype=float)
+
+
+def _lattice(grid: OccupancyGrid) -> tuple[FloatArray, float, float, float, int]:
+    """The clearance lattice of :func:`clearance_lookup`, stored as each cell's four corners.
+
+    Returns ``corners (cells, 4)``, the values at a cell's (i, j), (i, j + 1), (i + 1, j) and
+    (i + 1, j + 1), one row per cell of the ring-padded lattice so that a lookup is one gather;
+    the spacing ``h``; the upper clip bounds of the lattice coordinates u and v; the table's
+    row length.
+    """
+    x0, x1, y0, y1 = grid.extent
+    h = grid.resolution / 20
+    while ((x1 - x0) / h + 1) * ((y1 - y0) / h + 1) > LATTICE_MAX_POINTS:
+        h *= 1.5
+    nx, ny = round((x1 - x0) / h) + 1, round((y1 - y0) / h) + 1
+    xs, ys = x0 + np.arange(nx) * h, y0 + np.arange(ny) * h
+    gx, gy = np.meshgrid(xs, ys)  # (ny, nx)
+    values = clearance(grid, np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(ny, nx)
+    # A ring of zeros around the lattice: off the map is occupied, so a point outside reads 0
+    # after clipping into the ring (the border's own clearance is 0 too).
+    values = np.pad(values, 1)  # (ny + 2, nx + 2)
+    corners = np.stack([values[:-1, :-1], values[:-1, 1:], values[1:, :-1], values[1:, 1:]],
+                       axis=-1)  # (ny + 1, nx + 1, 4)
+    # Coordinates clip into [-1, n - 1): the cell below the last lattice point at most.
+    return np.ascontiguousarray(corners.reshape(-1, 4)), h, nx - 0.000001, ny - 0.000001, nx + 1

@@ -59,3 +59,30 @@ def test_conservative_inflation_keeps_a_disc_clear(radius: float) -> None:
     center = inflate(g, radius, mode="center")
     assert (center.occ <= inflated.occ).all()
     assert inflate(g, 0.0) is g
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 12), st.integers(0, 2**31 - 1))
+def test_clearance_lookup_is_within_half_a_lattice_step(h: int, w: int, seed: int) -> None:
+    # The lattice samples the exact (1-Lipschitz) clearance every h = resolution / 20; bilinear
+    # interpolation, a convex combination of the four corners, is then within h/√2 (a cell
+    # centre's distance to its corners) of it, and 0 off the map. It over-estimates (the unsafe
+    # side) by at most (1 − 1/√2)/2 · h, the interpolation error of a cone whose apex (an
+    # obstacle corner, always a lattice point) is a lattice corner.
+    from planharness.maps.clearance import clearance_lookup, clearance_lookup_xy
+
+    rng = np.random.default_rng(seed)
+    occ = rng.random((h, w)) < rng.uniform(0, 0.5)
+    g = OccupancyGrid(occ, resolution=0.25, origin=np.array([3.0, -1.0]))
+    uv = rng.uniform(-0.5, 1.5, size=(200, 2)) * [w, h]  # a third of them off the map
+    points = g.to_world(uv)
+    got = clearance_lookup(g, points)
+    exact = clearance(g, points)
+    h = 0.25 / 20
+    assert (exact - got).max() <= h / np.sqrt(2) + 1e-12
+    assert (got - exact).max() <= (1 - 1 / np.sqrt(2)) / 2 * h + 1e-12
+    outside = ~g.in_bounds(points).reshape(-1)
+    assert (got[outside] == 0).all()
+    # The same values through the two-array form and for any leading shape.
+    np.testing.assert_array_equal(clearance_lookup_xy(g, points[:, 0], points[:, 1]), got)
+    np.testing.assert_array_equal(clearance_lookup(g, points.reshape(10, 20, 2)), got.reshape(10, 20))

@@ -32,6 +32,23 @@ def test_rollout_is_repeated_euler_steps() -> None:
             np.testing.assert_allclose(traj[i, k], p, atol=1e-12)
 
 
+def test_outer_product_samples_give_the_flat_rollouts() -> None:
+    # The local planners pass the window as v (1, a) x ω (b, 1), so the trigonometry runs once
+    # per ω; the result must be the flat rollouts', value for value.
+    pose = np.array([1.0, 2.0, 0.3])
+    v_axis, w_axis = np.linspace(0.0, 1.2, 4)[None, :], np.linspace(-0.3, 0.3, 7)[:, None]
+    V, W = np.broadcast_arrays(v_axis, w_axis)
+    np.testing.assert_array_equal(rollout(pose, v_axis, w_axis, 0.1, 30).reshape(28, 30, 3),
+                                  rollout(pose, V.ravel(), W.ravel(), 0.1, 30))
+    robot = RobotSpec()
+    outer = braking_rollout(pose, v_axis, w_axis, 0.1, robot)
+    np.testing.assert_array_equal(outer.reshape(28, *outer.shape[2:]),
+                                  braking_rollout(pose, V.ravel(), W.ravel(), 0.1, robot))
+    # The braking arc's first step is the sample's own command.
+    first = np.array([step(pose, v, w, 0.1)[:2] for v, w in zip(V.ravel(), W.ravel(), strict=True)])
+    np.testing.assert_allclose(outer.reshape(28, -1, 2)[:, 0], first, atol=1e-12)
+
+
 def test_braking_arc_stops_within_the_braking_distance() -> None:
     robot = RobotSpec()
     arc = braking_rollout(np.array([0.0, 0.0, 0.0]), np.array([1.5]), np.array([0.0]), 0.1, robot)

@@ -135,16 +135,26 @@ def registered_critics() -> dict[str, Critic]:
     return critics
 
 
-def _distance(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Euclidean distance over the last axis (broadcast), via complex numbers: two array
-    operations (subtract, abs) instead of five."""
-    za = a[..., 0] + 1j * a[..., 1]
-    zb = b[..., 0] + 1j * b[..., 1]
-    return np.asarray(np.abs(za - zb), dtype=float)
+def _as_complex(a: FloatArray) -> np.ndarray:
+    """``(..., 2)`` float points as ``(...)`` complex numbers, a view when the coordinate pairs
+    are contiguous: distances are then two array operations (subtract, abs) instead of five."""
+    if a.dtype == np.float64 and a.strides[-1] == a.itemsize:
+        return a.view(np.complex128)[..., 0]
+    return a[..., 0] + 1j * a[..., 1]
 
 
-#: Metres: the static clearance no tier gives up (covers the clearance lattice's interpolation
-#: error near obstacle corners).
+def _linspace(lo: float, hi: float, base: FloatArray) -> FloatArray:
+    """``np.linspace(lo, hi, len(base))``, the same values (its arithmetic), without its
+    per-call overhead (a tenth of a control step at 5 × 19 samples); ``base = arange(num)``."""
+    y = base * ((hi - lo) / max(len(base) - 1, 1))
+    y += lo
+    if len(base) > 1:
+        y[-1] = hi
+    return y
+
+
+#: Metres: the static clearance no tier gives up (covers the clearance lattice's over-estimate,
+#: at most 0.15 h = 0.0073 m on a 1 m grid, near obstacle corners).
 HARD_FLOOR = 0.02
 
 
@@ -182,6 +192,12 @@ class DWA:
         self._bends_done = c.bend_offset == 0 and c.path_clearance == 0
         self.tracker = SubgoalTracker(path, c.subgoal, c.lookahead, c.switch_radius)
         self.steps = round(c.horizon_s / c.predict_dt)
+        self._times = c.predict_dt * np.arange(1, self.steps + 1)  # (T,) s ahead of now
+        # The window's sample layout (ω along rows, v along columns, flattened): constant.
+        self._v_base = np.arange(c.v_samples, dtype=float)
+        self._w_base = np.arange(c.w_samples, dtype=float)
+        self._iv = np.tile(np.arange(c.v_samples), c.w_samples)
+        self._iw = np.repeat(np.arange(c.w_samples), c.v_samples)
         self.critics = [(BUILTIN_CRITICS[name], w) for name, w in
                         (("heading", c.s1), ("clearance", c.s2), ("velocity", c.s3),
                          ("global_path", c.s_g)) if w > 0]
@@ -193,9 +209,12 @@ class DWA:
         v0, w0 = float(obs.velocity[0]), float(obs.velocity[1])
         dt_c = c.predict_dt
         v_lo, v_hi, w_lo, w_hi = self.robot.window(v0, w0, dt_c)
-        grid_v, grid_w = np.meshgrid(np.linspace(v_lo, v_hi, c.v_samples),
-                                     np.linspace(w_lo, w_hi, c.w_samples))
-        V, W = grid_v.ravel(), grid_w.ravel()
+        # The window as an outer product, ω along rows: the rollouts compute their headings once
+        # per ω; flattened (n = w_samples · v_samples) everywhere after.
+        v_line = _linspace(v_lo, v_hi, self._v_base)
+        w_line = _linspace(w_lo, w_hi, self._w_base)
+        v_axis, w_axis = v_line[None, :], w_line[:, None]
+        V, W = v_line[self._iv], w_line[self._iw]
         if not self._bends_done:  # needs the grid, which the first observation brings
             bent = offset_bends(obs.grid, self._path, c.bend_offset,
                                 self.robot_radius + c.static_margin + 0.1)
@@ -204,8 +223,9 @@ class DWA:
             self.tracker = SubgoalTracker(bent, c.subgoal, c.lookahead, c.switch_radius)
             self._bends_done = True
         subgoal = self.tracker.update(pose[:2], obs.grid, self.robot_radius)
-        traj = rollout(pose, V, W, dt_c, self.steps)  # (n, T, 3)
-        arc = braking_rollout(pose, V, W, dt_c, self.robot)  # (n, S, 2)
+        traj = rollout(pose, v_axis, w_axis, dt_c, self.steps).reshape(len(V), self.steps, 3)
+        arc = braking_rollout(pose, v_axis, w_axis, dt_c, self.robot)
+        arc = arc.reshape(len(V), *arc.shape[2:])  # (n, S, 2)
         grid = obs.grid
         rr = self.robot_radius
         n, T = traj.shape[:2]
@@ -219,11 +239,15 @@ class DWA:
         else:
             arc_static = looked[1 + n * T:].reshape(arc.shape[:2]).min(axis=1) - rr
         m = len(obs.obstacle_radii)
-        times = dt_c * np.arange(1, self.steps + 1)
+        times = self._times
         if m:
-            P = self._obstacles_at(obs, times)  # (T, m, 2)
-            gaps = _distance(traj[:, :, None, :2], P[None]) - obs.obstacle_radii - rr  # (n, T, m)
-            c_moving = gaps.min(axis=(1, 2))
+            # Discs first, horizon steps last (m, n, T): numpy is several times slower when a
+            # short axis (m = 3) is the innermost one.
+            P = self._obstacles_at(obs, times)  # (m, T) complex
+            gaps = (np.abs(_as_complex(traj[..., :2])[None] - P[:, None])
+                    - obs.obstacle_radii[:, None, None] - rr)  # (m, n, T)
+            closest = gaps.min(axis=2)  # (m, n): each disc's closest approach to each sample
+            c_moving = closest.min(axis=0)
             here_moving = float((np.linalg.norm(obs.obstacle_positions - pose[:2], axis=1)
                                  - obs.obstacle_radii - rr).min())
         else:
@@ -235,7 +259,7 @@ class DWA:
         soft = arc_static >= min(c.static_margin, here_static) - 1e-9
         hard = arc_static >= min(HARD_FLOOR, here_static) - 1e-9
         dyn = arc_moving >= need_d
-        risk = (self._risk(obs, traj, V, times, gaps) if (c.adaptive_weights and m)
+        risk = (self._risk(obs, traj, V, times, gaps, closest) if (c.adaptive_weights and m)
                 else np.zeros(len(V)))
         ctx = ScoringContext(traj=traj, v=V, w=W, subgoal=subgoal,
                              clearance=np.minimum(c_static, c_moving), risk=risk,
@@ -277,11 +301,17 @@ class DWA:
         w = float(np.clip(np.sign(diff) * self.config.w_max, w_lo, w_hi))
         return Command(0.0, w, {**chosen.scores, "escape": 1.0})
 
-    def _obstacles_at(self, obs: Observation, times: FloatArray) -> FloatArray:
-        """Disc centres at ``times`` ``(T, m, 2)``: predicted (IDWA) or frozen (DWA)."""
+    def _obstacles_at(self, obs: Observation, times: FloatArray) -> np.ndarray:
+        """Disc centres at ``times (T,)`` as complex numbers ``(m, T)``: predicted (IDWA, at
+        constant velocity) or frozen where they are now (DWA)."""
+        pos, vel = obs.obstacle_positions, obs.obstacle_velocities
+        centres = np.empty((len(pos), len(times), 2))
         if self.config.predict_obstacles:
-            return obs.obstacle_positions[None] + times[:, None, None] * obs.obstacle_velocities[None]
-        return np.broadcast_to(obs.obstacle_positions, (len(times), *obs.obstacle_positions.shape))
+            centres[..., 0] = pos[:, :1] + times * vel[:, :1]
+            centres[..., 1] = pos[:, 1:] + times * vel[:, 1:]
+        else:
+            centres[...] = pos[:, None, :]
+        return centres.view(np.complex128)[..., 0]
 
     def _braking_gap(self, obs: Observation, arc: FloatArray) -> FloatArray:
         """Smallest gap (m) to a moving disc along each sample's braking arc ``(n, S, 2)``.
@@ -294,37 +324,40 @@ class DWA:
             return np.full(arc.shape[0], np.inf)
         # Against the discs every second step (0.2 s): they move at most ~0.2 m in that time.
         times = self.config.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
-        P = self._obstacles_at(obs, times)
-        gaps = _distance(arc[:, ::2, None, :], P[None]) - obs.obstacle_radii - self.robot_radius
-        return np.asarray(gaps.min(axis=(1, 2)), dtype=float)
+        P = self._obstacles_at(obs, times)  # (m, S')
+        gaps = (np.abs(_as_complex(arc)[:, ::2][None] - P[:, None])
+                - obs.obstacle_radii[:, None, None] - self.robot_radius)  # (m, n, S')
+        return np.asarray(gaps.min(axis=(0, 2)), dtype=float)
 
     def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, times: FloatArray,
-              gaps: FloatArray) -> FloatArray:
+              gaps: FloatArray, gap: FloatArray) -> FloatArray:
         """r_c = max over discs of c_rep · c_v (SPEC §6, Eq. (29)), each disc taken at its
-        closest approach to the sample's trajectory over the horizon (``gaps (n, T, m)``)."""
+        closest approach to the sample's trajectory over the horizon (``gaps (m, n, T)``, whose
+        minimum over the horizon is ``gap (m, n)``)."""
         c = self.config
-        n, _, m = gaps.shape
-        k = gaps.argmin(axis=1)  # (n, m): the step of closest approach
-        rows = np.arange(n)[:, None]
-        state = traj[rows, k]  # (n, m, 3)
-        P = self._obstacles_at(obs, times)[k, np.arange(m)[None, :]]  # (n, m, 2)
-        rel = P - state[..., :2]  # obstacle − robot
-        gap = gaps[rows, k, np.arange(m)[None, :]]
+        m, n, _ = gaps.shape
+        k = gaps.argmin(axis=2)  # (m, n): the step of closest approach
+        state = traj[np.arange(n)[None, :], k]  # (m, n, 3)
+        P = self._obstacles_at(obs, times)[np.arange(m)[:, None], k]  # (m, n) complex
+        rel_x, rel_y = P.real - state[..., 0], P.imag - state[..., 1]  # obstacle − robot
         heading = state[..., 2]
-        alpha = np.abs((np.arctan2(rel[..., 1], rel[..., 0]) - heading + np.pi) % (2 * np.pi) - np.pi)
+        alpha = np.abs((np.arctan2(rel_y, rel_x) - heading + np.pi) % (2 * np.pi) - np.pi)
         c_rep = repulsive_risk(gap, alpha, c.k_rep, c.rho0)
-        v_robot = V[:, None, None] * np.stack([np.cos(heading), np.sin(heading)], axis=-1)
-        rel_vel = v_robot - obs.obstacle_velocities[None]
-        r_p = obs.obstacle_radii + self.robot_radius + c.r_p_margin
-        c_v = velocity_risk(rel, rel_vel, r_p, c.f_co)
-        return np.asarray((c_rep * c_v).max(axis=1), dtype=float)
+        vel = obs.obstacle_velocities
+        rel_vx = V * np.cos(heading) - vel[:, :1]  # robot − obstacle
+        rel_vy = V * np.sin(heading) - vel[:, 1:]
+        r_p = obs.obstacle_radii[:, None] + self.robot_radius + c.r_p_margin
+        c_v = velocity_risk(rel_x, rel_y, rel_vx, rel_vy, r_p, c.f_co)
+        return np.asarray((c_rep * c_v).max(axis=0), dtype=float)
 
     def _choose(self, ctx: ScoringContext, mask: np.ndarray) -> Command:
         c = self.config
         G = np.zeros(mask.sum())
         parts: dict[str, FloatArray] = {}
-        sub = ScoringContext(traj=ctx.traj[mask], v=ctx.v[mask], w=ctx.w[mask], subgoal=ctx.subgoal,
-                             clearance=ctx.clearance[mask], risk=ctx.risk[mask], dist_cap=ctx.dist_cap)
+        sub = ctx if mask.all() else ScoringContext(
+            traj=ctx.traj[mask], v=ctx.v[mask], w=ctx.w[mask], subgoal=ctx.subgoal,
+            clearance=ctx.clearance[mask], risk=ctx.risk[mask], dist_cap=ctx.dist_cap)
+        modulated: dict[str, FloatArray] = {}  # exp(∓ r_c), once per direction
         for critic, weight in self.critics:
             raw = critic.fn(sub)
             if c.normalisation == "sum":
@@ -335,8 +368,12 @@ class DWA:
                 term = (raw - raw.min()) / span if span > 0 else np.zeros_like(raw)
             w = weight
             if c.adaptive_weights and critic.modulation != "none":
-                sign = -1.0 if critic.modulation == "decrease" else 1.0
-                w = weight * np.exp(np.clip(sign * sub.risk, -50.0, 50.0))  # Eqs. (30)–(32)
+                factor = modulated.get(critic.modulation)
+                if factor is None:
+                    sign = -1.0 if critic.modulation == "decrease" else 1.0
+                    factor = np.exp(np.clip(sign * sub.risk, -50.0, 50.0))  # Eqs. (30)–(32)
+                    modulated[critic.modulation] = factor
+                w = weight * factor
             parts[critic.name] = w * term
             G = G + parts[critic.name]
         best = int(np.argmax(G))

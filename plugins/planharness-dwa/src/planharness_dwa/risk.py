@@ -25,18 +25,21 @@ def repulsive_risk(p: FloatArray, alpha: FloatArray, k_rep: float, rho0: float) 
     return np.where(p <= rho0, 0.5 * f_alpha(alpha) * k_rep * (1.0 / p - 1.0 / rho0) ** 2, 0.0)
 
 
-def velocity_risk(rel_pos: FloatArray, rel_vel: FloatArray, r_p: FloatArray, f_co: float) -> FloatArray:
+def velocity_risk(rel_x: FloatArray, rel_y: FloatArray, rel_vx: FloatArray, rel_vy: FloatArray,
+                  r_p: FloatArray, f_co: float) -> FloatArray:
     """SPEC §6, Eqs. (23)–(28): ``c_v = 1/(1 + e^{−f_v})`` inside the collision cone, else 0.
 
-    ``rel_pos`` is obstacle minus robot, ``rel_vel`` robot minus obstacle (SPEC §6 Reading on
-    Eq. (24)); ``θ_co`` uses atan2 (Eq. 23 Reading); ``f_v = 2 (v_co − f_co D_co)``.
+    ``(rel_x, rel_y)`` is obstacle minus robot, ``(rel_vx, rel_vy)`` robot minus obstacle (SPEC
+    §6 Reading on Eq. (24)); all of one (broadcast) shape, coordinates apart because numpy is
+    slow over a trailing axis of 2. ``θ_co`` uses atan2 (Eq. 23 Reading);
+    ``f_v = 2 (v_co − f_co D_co)``.
     """
-    d_co = np.linalg.norm(rel_pos, axis=-1)
-    theta_co = np.arctan2(rel_pos[..., 1], rel_pos[..., 0])
-    theta_vco = np.arctan2(rel_vel[..., 1], rel_vel[..., 0])
+    d_co = np.sqrt(rel_x * rel_x + rel_y * rel_y)
+    theta_co = np.arctan2(rel_y, rel_x)
+    theta_vco = np.arctan2(rel_vy, rel_vx)
     theta_r = np.arcsin(np.clip(r_p / np.maximum(d_co, 1e-9), 0.0, 1.0))
     off = np.abs((theta_vco - theta_co + np.pi) % (2 * np.pi) - np.pi)
     inside = off <= theta_r
-    v_co = np.linalg.norm(rel_vel, axis=-1)
+    v_co = np.sqrt(rel_vx * rel_vx + rel_vy * rel_vy)
     f_v = 2.0 * (v_co - f_co * d_co)
     return np.where(inside, 1.0 / (1.0 + np.exp(-f_v)), 0.0)

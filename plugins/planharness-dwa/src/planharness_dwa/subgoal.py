@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from planharness._typing import FloatArray
-from planharness.maps.clearance import clearance, clearance_lookup
+from planharness.maps.clearance import clearance, clearance_lookup, clearance_lookup_xy
 from planharness.maps.collision import path_free
 from planharness.maps.grid import OccupancyGrid
 from planharness.metrics.path import min_clearance
@@ -75,6 +75,10 @@ def offset_bends(grid: OccupancyGrid, path: FloatArray, offset: float, keep: flo
 
 
 class SubgoalTracker:
+    #: Candidate sub-goals tried per step (farthest first) and points tested on each chord.
+    CANDIDATES = 13
+    CHORD_POINTS = 16
+
     def __init__(self, path: FloatArray, mode: str, lookahead: float, switch_radius: float) -> None:
         self.path = np.asarray(path, dtype=float).reshape(-1, 2)
         self.mode = mode
@@ -85,6 +89,12 @@ class SubgoalTracker:
         self.cum = np.concatenate([[0.0], np.cumsum(self.seg_len)])
         self.progress = 0.0
         self.node = 1
+        # Per-step constants, coordinates kept apart (small arrays: per-call overhead matters).
+        self._ax, self._ay = self.path[:-1, 0].copy(), self.path[:-1, 1].copy()
+        self._dx, self._dy = seg[:, 0].copy(), seg[:, 1].copy()
+        self._len2 = np.maximum(self.seg_len**2, 1e-12)
+        self._ahead = np.linspace(lookahead, 0.0, self.CANDIDATES)
+        self._t = np.linspace(0.0, 1.0, self.CHORD_POINTS)[None, :]
 
     def point_at(self, s: float | FloatArray) -> FloatArray:
         """The path point(s) at arc length ``s`` (scalar or ``(k,)``), clipped to the path."""
@@ -109,21 +119,22 @@ class SubgoalTracker:
                 self.node += 1
             return np.asarray(self.path[self.node], dtype=float)
         # Project onto every segment; keep the nearest projection at or ahead of the progress.
-        a, d = self.path[:-1], np.diff(self.path, axis=0)
-        t = np.clip(((position - a) * d).sum(axis=1) / np.maximum(self.seg_len**2, 1e-12), 0, 1)
-        proj = a + t[:, None] * d
+        px, py = float(position[0]), float(position[1])
+        t = np.clip(((px - self._ax) * self._dx + (py - self._ay) * self._dy) / self._len2, 0, 1)
         s = self.cum[:-1] + t * self.seg_len
-        dist = np.linalg.norm(proj - position, axis=1)
+        ex = self._ax + t * self._dx - px  # from the robot to its projection on each segment
+        ey = self._ay + t * self._dy - py
+        dist = np.sqrt(ex * ex + ey * ey)
         window = (s >= self.progress - 1e-9) & (s <= self.progress + self.lookahead + 1.0)
         if window.any():
             k = np.flatnonzero(window)[np.argmin(dist[window])]
             self.progress = max(self.progress, float(s[k]))
         if grid is None:
             return self.point_at(self.progress + self.lookahead)
-        ahead = self.progress + np.linspace(self.lookahead, 0.0, 13)
-        candidates = self.point_at(ahead)  # (13, 2), farthest first
-        t = np.linspace(0.0, 1.0, 16)[None, :, None]
-        chords = position + t * (candidates[:, None, :] - position)  # (13, 16, 2)
-        visible = clearance_lookup(grid, chords).min(axis=1) >= keep
+        candidates = self.point_at(self.progress + self._ahead)  # (13, 2), farthest first
+        cx, cy = candidates[:, :1], candidates[:, 1:]
+        chord_x = px + self._t * (cx - px)  # (13, 16)
+        chord_y = py + self._t * (cy - py)
+        visible = clearance_lookup_xy(grid, chord_x, chord_y).min(axis=1) >= keep
         i = int(np.argmax(visible)) if visible.any() else len(candidates) - 1
         return np.asarray(candidates[i], dtype=float)
