@@ -20,8 +20,11 @@ MAX_PIECES = 24
 
 
 def path_lengths(paths: Paths) -> FloatArray:
-    """``(n,)`` Euclidean lengths (SPEC §4, Eq. (13))."""
-    return np.asarray(np.linalg.norm(np.diff(paths, axis=1), axis=2).sum(axis=1), dtype=float)
+    """``(n,)`` Euclidean lengths (SPEC §4, Eq. (13)) of paths ``(n, k, 2)``."""
+    # Coordinates apart (the values of np.linalg.norm over the last axis, at a third the cost).
+    dx = paths[:, 1:, 0] - paths[:, :-1, 0]
+    dy = paths[:, 1:, 1] - paths[:, :-1, 1]
+    return np.asarray(np.sqrt(dx * dx + dy * dy).sum(axis=1), dtype=float)
 
 
 def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5) -> FloatArray:
@@ -43,26 +46,33 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     -------
     (n,) float
     """
-    uv = (paths - grid.origin) * (1.0 / grid.resolution)
-    a = uv[:, :-1]
-    d = uv[:, 1:] - a
-    seg_len = np.sqrt((d * d).sum(axis=2))  # (n, k-1) cells
+    scale = 1.0 / grid.resolution
+    # Coordinates apart, pieces on the leading axis: numpy's inner loops are slow over a short
+    # trailing axis (2 coordinates, or S pieces), fast over the n·(k-1) segments.
+    ux = (paths[..., 0] - grid.origin[0]) * scale  # (n, k) grid units
+    uy = (paths[..., 1] - grid.origin[1]) * scale
+    dx, dy = ux[:, 1:] - ux[:, :-1], uy[:, 1:] - uy[:, :-1]
+    seg_len = np.sqrt(dx * dx + dy * dy)  # (n, k-1) cells
     S = min(MAX_PIECES, max(1, int(np.ceil(float(seg_len.max(initial=0.0)) / step_cells))))
-    t = (np.arange(S) + 0.5) / S
-    u = a[..., 0, None] + d[..., 0, None] * t  # (n, k-1, S)
-    v = a[..., 1, None] + d[..., 1, None] * t
+    t = ((np.arange(S) + 0.5) / S)[:, None]
+    # Flat contiguous segment axis (n·(k-1),), so each piece is one long inner loop.
+    # Pieces in the padded grid's units (shifted by one, so that its ring, off the map, counts
+    # as occupied): the shift is made on the segments' starts rather than on every piece.
+    u = (ux[:, :-1].ravel() + 1.0) + dx.ravel() * t  # (S, n·(k-1))
+    v = (uy[:, :-1].ravel() + 1.0) + dy.ravel() * t
     width = grid.width + 2
-    # Clip into the padded ring (off-map points count as occupied), then floor by truncation;
-    # in place, since this runs once per iteration on every piece of every path.
-    np.clip(u, -0.5, grid.width + 0.5, out=u)
-    np.clip(v, -0.5, grid.height + 0.5, out=v)
-    u += 1.0
-    v += 1.0
+    # Clip into the padded ring, then floor by truncation (all positive now); in place, since
+    # this runs once per iteration on every piece of every path.
+    np.clip(u, 0.5, grid.width + 1.5, out=u)
+    np.clip(v, 0.5, grid.height + 1.5, out=v)
     idx = v.astype(np.intp)
     idx *= width
     idx += u.astype(np.intp)
     inside = grid.padded().ravel()[idx]
-    per_segment = np.count_nonzero(inside, axis=2) / S * seg_len
+    # Count occupied pieces per segment in uint8 (S <= MAX_PIECES < 256): several times faster
+    # than count_nonzero's intp sum.
+    hits = np.add.reduce(inside.view(np.uint8), axis=0, dtype=np.uint8)
+    per_segment = hits.reshape(seg_len.shape) / S * seg_len
     return np.asarray(per_segment.sum(axis=1) * grid.resolution, dtype=float)
 
 

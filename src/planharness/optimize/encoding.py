@@ -66,7 +66,8 @@ class WaypointEncoding:
             direction = self.goal - self.start
             along = W[..., 0] * direction[0] + W[..., 1] * direction[1]
             order = np.argsort(along, axis=1, kind="stable")
-            paths[:, 1:-1] = W[np.arange(n)[:, None], order]
+            order += np.arange(0, n * self.k, self.k)[:, None]  # rows of W flattened (n·k, 2)
+            np.take(W.reshape(-1, 2), order, axis=0, out=paths[:, 1:-1])
         else:
             paths[:, 1:-1] = W
         return paths

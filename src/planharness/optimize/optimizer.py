@@ -174,7 +174,7 @@ class PopulationOptimizer(ABC):
                 break
             F = problem.evaluate(X)
             self.tell(X, F)
-            f_best = min(f_best, float(np.min(F)))
+            f_best = min(f_best, float(F.min()))
             iteration = self._t - 1
             history.append((iteration, problem.n_evaluations, f_best))
             if on_iteration is not None:

@@ -182,12 +182,16 @@ class MetaheuristicPlanner:
         archive = _Archive(grid, packs)
         best_any: dict[str, Any] = {"F": np.inf, "path": None}
 
+        pack_of = np.arange(c.n_pop) // m
+
         def objective(X: FloatArray) -> FloatArray:
             paths = enc.decode(X)
             F, length, violation = cost(paths)
-            pack = np.arange(len(X)) // m
-            clean = violation == 0
-            archive.propose(pack[clean], paths[clean], length[clean])
+            pack = pack_of if len(X) == len(pack_of) else np.arange(len(X)) // m
+            # Candidates: clean under the sampled measure and shorter than their pack's best.
+            better = (violation == 0) & (length < archive.length[pack])
+            if better.any():
+                archive.propose(pack[better], paths[better], length[better])
             i = int(np.argmin(F))
             if F[i] < best_any["F"]:
                 best_any.update(F=float(F[i]), path=paths[i].copy())

@@ -53,4 +53,5 @@ class BoxProblem:
         return F
 
     def clip(self, X: FloatArray) -> FloatArray:
-        return np.clip(X, self.lb, self.ub)
+        """``X`` clipped into the box (two ufuncs: np.clip's wrapper costs more at this size)."""
+        return np.minimum(np.maximum(X, self.lb), self.ub)

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import math
+
 import numpy as np
 import pytest
 
@@ -57,6 +60,37 @@ def test_sampled_violation_is_zero_on_free_paths_and_grows_inside(dense_map: Occ
     assert F[1] > F[0]  # any violation ranks behind any clean path
     np.testing.assert_allclose(length, path_lengths(np.stack([optimal[:4], np.vstack(
         [START, [1, 1], [2, 2], GOAL])])))
+
+
+def _violation_by_loops(grid: OccupancyGrid, paths: np.ndarray, step_cells: float) -> np.ndarray:
+    # The definition, one piece at a time: S pieces per segment (S from the batch's longest
+    # segment, at most MAX_PIECES); a piece counts its length when its midpoint is in an
+    # occupied cell or off the map.
+    from planharness.optimize.costs import MAX_PIECES
+
+    seg = np.linalg.norm(np.diff(paths, axis=1), axis=2) / grid.resolution
+    S = min(MAX_PIECES, max(1, int(np.ceil(seg.max() / step_cells))))
+    out = np.zeros(len(paths))
+    for i, path in enumerate(paths):
+        for a, b in itertools.pairwise(path):
+            for j in range(S):
+                u, v = grid.to_grid_units(a + (b - a) * (j + 0.5) / S)
+                col, row = math.floor(u), math.floor(v)
+                off_map = not (0 <= col < grid.width and 0 <= row < grid.height)
+                if off_map or grid.occ[row, col]:
+                    out[i] += np.linalg.norm(b - a) / S
+    return out
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sampled_violation_matches_its_definition_piece_by_piece(dense_map: OccupancyGrid,
+                                                                 seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    # Waypoints over the map and a margin around it: off-map pieces count as occupied.
+    paths = rng.uniform(-2.0, 22.0, size=(6, 5, 2))
+    paths[:, 0], paths[:, -1] = START, GOAL
+    np.testing.assert_allclose(sampled_violation(dense_map, paths, 0.5),
+                               _violation_by_loops(dense_map, paths, 0.5), atol=1e-9)
 
 
 def test_repair_makes_the_straight_line_feasible(dense_map: OccupancyGrid) -> None:
