@@ -62,9 +62,14 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     v = (uy[:, :-1].ravel() + 1.0) + dy.ravel() * t
     width = grid.width + 2
     # Clip into the padded ring, then floor by truncation (all positive now); in place, since
-    # this runs once per iteration on every piece of every path.
-    np.clip(u, 0.5, grid.width + 1.5, out=u)
-    np.clip(v, 0.5, grid.height + 1.5, out=v)
+    # this runs once per iteration on every piece of every path. Pieces lie between their
+    # nodes, so when every node is within a quarter cell of the map (a metaheuristic's are:
+    # its box is the map) the clip changes nothing and is skipped.
+    near_map = (ux.min() >= -0.25 and uy.min() >= -0.25
+                and ux.max() <= grid.width + 0.25 and uy.max() <= grid.height + 0.25)
+    if not near_map:
+        np.clip(u, 0.5, grid.width + 1.5, out=u)
+        np.clip(v, 0.5, grid.height + 1.5, out=v)
     idx = v.astype(np.intp)
     idx *= width
     idx += u.astype(np.intp)
