@@ -105,3 +105,29 @@ def test_gwo_update() -> None:
     r2 = np.full((3, 1, 1, 1), 0.5)
     # a = 1: A = 2·1·0.75 − 1 = 0.5, C = 1, D = |L − 0| = L, X_L = L − 0.5 L = 0.5 L
     np.testing.assert_allclose(gwo_update(X, leaders, 1.0, r1, r2), [[[1.0]]])
+
+
+def test_tent_population_draws_like_row_by_row_even_when_a_dimension_sticks(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from planharness_metaheuristics import chaos
+
+    for seed in range(5):
+        np.testing.assert_array_equal(tent_population(50, 12, np.random.default_rng(seed)),
+                                      chaos._tent_row_by_row(50, 12, np.random.default_rng(seed)))
+    # Force fixed points (exact zeros), decided by the values alone so that both paths meet the
+    # same ones: each re-seed draws numbers in between, and the population still equals the
+    # row-by-row sequence from the same seed.
+    original = chaos.improved_tent
+
+    def sticky(z: np.ndarray, r: np.ndarray) -> np.ndarray:
+        out = original(z, r)
+        out[out < 0.05] = 0.0
+        return out
+
+    monkeypatch.setattr(chaos, "improved_tent", sticky)
+    fast = tent_population(50, 4, np.random.default_rng(3))
+    slow = chaos._tent_row_by_row(50, 4, np.random.default_rng(3))
+    np.testing.assert_array_equal(fast, slow)
+    assert (fast != 0).all()
+    monkeypatch.undo()  # and the re-seeds did happen: without them the population differs
+    assert not np.array_equal(fast, tent_population(50, 4, np.random.default_rng(3)))

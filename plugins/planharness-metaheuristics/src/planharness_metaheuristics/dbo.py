@@ -26,6 +26,8 @@ ROLES = (6, 6, 7, 11)
 #: tan θ for θ in whole degrees 0..180, with the original code's "no move" at 90° and 180°.
 TAN_DEGREES = np.tan(np.deg2rad(np.arange(181.0)))
 TAN_DEGREES[[0, 90, 180]] = 0.0
+#: The same for θ = 1..180 at index 0..179 (a uniform draw times 180, truncated).
+TAN_1_TO_180 = TAN_DEGREES[1:].copy()
 
 
 # -- equations --------------------------------------------------------------------------------
@@ -193,7 +195,6 @@ class DBOOptimizer(PopulationOptimizer):
         n_roll, n_brood, n_small, _ = self.roles
         s1, s2, s3 = n_roll, n_roll + n_brood, n_roll + n_brood + n_small
         X, Xp = self.X, self.X_prev
-        new = np.empty_like(X)
         lb, ub = self.lb, self.ub
         # Three block draws serve every role (the rng call, not the arithmetic, is the cost).
         U = rng.random((P, m, 2 * d))  # per-dimension uniforms
@@ -209,18 +210,19 @@ class DBOOptimizer(PopulationOptimizer):
                                 2 * np.pi * U[:, :s1, :d], 4.0 * U[:, :s1, d:] - 2.0)
             rolled = np.where(Z[:, :s1, 1:2] < c.st, rolled, sine)
         # θ in whole degrees 1..180 as in the original code; 90 and 180 mean "no move".
-        tan_theta = TAN_DEGREES[(Z[:, :s1, 3:4] * 180.0).astype(np.intp) + 1]
+        tan_theta = TAN_1_TO_180[(Z[:, :s1, 3:4] * 180.0).astype(np.intp)]
         danced = Xr + tan_theta * np.abs(Xr - Xpr)  # Eq. (3), dancing() with the table
-        new[:, :s1] = np.where(Z[:, :s1, 2:3] < c.p_dance, danced, rolled)
+        rollers = np.where(Z[:, :s1, 2:3] < c.p_dance, danced, rolled)
         # Brood balls in the shrinking region around X*.
         R = 1.0 - t / T
         lo_s, hi_s = brood_bounds(X_star, R, lb, ub, c.brood)
-        new[:, s1:s2] = brood_ball(X[:, s1:s2], X_star, lo_s, hi_s, U[:, s1:s2, :d], U[:, s1:s2, d:])
+        broods = brood_ball(X[:, s1:s2], X_star, lo_s, hi_s, U[:, s1:s2, :d], U[:, s1:s2, d:])
         # Small beetles forage around the best so far.
         lo_b, hi_b = brood_bounds(X_best, R, lb, ub, c.brood)
-        new[:, s2:s3] = small_beetle(X[:, s2:s3], lo_b, hi_b, N[:, s2:s3, :1], U[:, s2:s3, :d])
+        smalls = small_beetle(X[:, s2:s3], lo_b, hi_b, N[:, s2:s3, :1], U[:, s2:s3, :d])
         # Thieves steal around the best so far.
-        new[:, s3:] = thief(X[:, s3:], X_star, X_best, c.S, N[:, s3:])
+        thieves = thief(X[:, s3:], X_star, X_best, c.S, N[:, s3:])
+        new = np.concatenate([rollers, broods, smalls, thieves], axis=1)
         return self.flat(new)  # ask() clips to the box
 
     def _advance(self, X: FloatArray, F: FloatArray) -> None:
