@@ -71,7 +71,8 @@ def heading_term(ctx: ScoringContext) -> FloatArray:
 
 def clearance_term(ctx: ScoringContext) -> FloatArray:
     """SPEC §5, Eq. (19): clearance of the predicted trajectory, capped (SPEC §5 Reading)."""
-    return np.asarray(np.clip(ctx.clearance, 0.0, ctx.dist_cap), dtype=float)
+    # minimum/maximum rather than np.clip, whose Python wrapper costs more at 95 samples.
+    return np.asarray(np.minimum(np.maximum(ctx.clearance, 0.0), ctx.dist_cap), dtype=float)
 
 
 def velocity_term(ctx: ScoringContext) -> FloatArray:

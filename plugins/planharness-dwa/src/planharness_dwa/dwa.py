@@ -325,9 +325,11 @@ class DWA:
         # Against the discs every second step (0.2 s): they move at most ~0.2 m in that time.
         times = self.config.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
         P = self._obstacles_at(obs, times)  # (m, S')
-        gaps = (np.abs(_as_complex(arc)[:, ::2][None] - P[:, None])
-                - obs.obstacle_radii[:, None, None] - self.robot_radius)  # (m, n, S')
-        return np.asarray(gaps.min(axis=(0, 2)), dtype=float)
+        # The closest distance along each arc first, then the radii: subtracting a constant is
+        # monotone, so the minimum is the same, on a fifth of the values.
+        closest = np.abs(_as_complex(arc)[:, ::2][None] - P[:, None]).min(axis=2)  # (m, n)
+        gaps = closest - obs.obstacle_radii[:, None] - self.robot_radius
+        return np.asarray(gaps.min(axis=0), dtype=float)
 
     def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, times: FloatArray,
               gaps: FloatArray, gap: FloatArray) -> FloatArray:
@@ -371,7 +373,8 @@ class DWA:
                 factor = modulated.get(critic.modulation)
                 if factor is None:
                     sign = -1.0 if critic.modulation == "decrease" else 1.0
-                    factor = np.exp(np.clip(sign * sub.risk, -50.0, 50.0))  # Eqs. (30)–(32)
+                    # Eqs. (30)–(32); the exponent bounded (minimum/maximum: np.clip costs more).
+                    factor = np.exp(np.minimum(np.maximum(sign * sub.risk, -50.0), 50.0))
                     modulated[critic.modulation] = factor
                 w = weight * factor
             parts[critic.name] = w * term

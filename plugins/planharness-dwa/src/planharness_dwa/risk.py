@@ -14,8 +14,9 @@ def f_alpha(alpha: FloatArray) -> FloatArray:
     (moving away).
     """
     a = np.asarray(alpha, dtype=float)
-    safe = np.where(a < 1e-9, 1.0, a)
-    tail = np.where(a < 1e-9, 2.0 / np.pi, np.tanh(2.0 * safe / np.pi) / safe)
+    small = a < 1e-9
+    safe = np.where(small, 1.0, a)
+    tail = np.where(small, 2.0 / np.pi, np.tanh(2.0 * safe / np.pi) / safe)  # f(0) is the limit
     return np.asarray((np.pi - a) / np.pi + tail, dtype=float)
 
 
@@ -37,7 +38,7 @@ def velocity_risk(rel_x: FloatArray, rel_y: FloatArray, rel_vx: FloatArray, rel_
     d_co = np.sqrt(rel_x * rel_x + rel_y * rel_y)
     theta_co = np.arctan2(rel_y, rel_x)
     theta_vco = np.arctan2(rel_vy, rel_vx)
-    theta_r = np.arcsin(np.clip(r_p / np.maximum(d_co, 1e-9), 0.0, 1.0))
+    theta_r = np.arcsin(np.minimum(np.maximum(r_p / np.maximum(d_co, 1e-9), 0.0), 1.0))
     off = np.abs((theta_vco - theta_co + np.pi) % (2 * np.pi) - np.pi)
     inside = off <= theta_r
     v_co = np.sqrt(rel_vx * rel_vx + rel_vy * rel_vy)

@@ -98,8 +98,10 @@ class SubgoalTracker:
 
     def point_at(self, s: float | FloatArray) -> FloatArray:
         """The path point(s) at arc length ``s`` (scalar or ``(k,)``), clipped to the path."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, self.cum[-1])
-        i = np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.seg_len) - 1)
+        # minimum/maximum rather than np.clip, whose wrapper costs more than 13 values do.
+        s = np.minimum(np.maximum(np.asarray(s, dtype=float), 0.0), self.cum[-1])
+        i = np.minimum(np.maximum(np.searchsorted(self.cum, s, side="right") - 1, 0),
+                       len(self.seg_len) - 1)
         f = (s - self.cum[i]) / np.maximum(self.seg_len[i], 1e-12)
         return np.asarray(self.path[i] + f[..., None] * (self.path[i + 1] - self.path[i]), dtype=float)
 
@@ -120,7 +122,8 @@ class SubgoalTracker:
             return np.asarray(self.path[self.node], dtype=float)
         # Project onto every segment; keep the nearest projection at or ahead of the progress.
         px, py = float(position[0]), float(position[1])
-        t = np.clip(((px - self._ax) * self._dx + (py - self._ay) * self._dy) / self._len2, 0, 1)
+        t = ((px - self._ax) * self._dx + (py - self._ay) * self._dy) / self._len2
+        t = np.minimum(np.maximum(t, 0.0), 1.0)
         s = self.cum[:-1] + t * self.seg_len
         ex = self._ax + t * self._dx - px  # from the robot to its projection on each segment
         ey = self._ay + t * self._dy - py
