@@ -12,6 +12,7 @@ personal best, as in the original code.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -51,11 +52,15 @@ def sine_rolling(X: FloatArray, X_star: FloatArray, w_t: float, r1: float, r2: F
     return w_t * X + r1 * np.sin(r2) * (r3 * X_star - X)
 
 
+# The two schedules are pure functions of (t, T, w_max, w_min), called once per iteration with
+# the same few hundred arguments in every plan: cached, numpy's scalar exp and cos are not free.
+@functools.lru_cache(maxsize=4096)
 def inertia_weight(t: int, T: int, w_max: float, w_min: float) -> float:
     """SPEC §3, Eq. (11): sigmoid decay ``w_min + (w_max − w_min) / (1 + exp(11 t / T − 6))``."""
     return float(w_min + (w_max - w_min) / (1.0 + np.exp(11.0 * t / T - 6.0)))
 
 
+@functools.lru_cache(maxsize=4096)
 def sine_amplitude(t: int, T: int, w_max: float, w_min: float) -> float:
     """SPEC §3, Eq. (10): ``(w_max − w_min)/2 · cos(π t / T) + (w_max + w_min)/2``."""
     return float((w_max - w_min) / 2.0 * np.cos(np.pi * t / T) + (w_max + w_min) / 2.0)
