@@ -193,6 +193,7 @@ class DWA:
         self.tracker = SubgoalTracker(path, c.subgoal, c.lookahead, c.switch_radius)
         self.steps = round(c.horizon_s / c.predict_dt)
         self._times = c.predict_dt * np.arange(1, self.steps + 1)  # (T,) s ahead of now
+        self._arc_times: dict[int, FloatArray] = {}  # braking-arc check times, by arc length
         # The window's sample layout (ω along rows, v along columns, flattened): constant.
         self._v_base = np.arange(c.v_samples, dtype=float)
         self._w_base = np.arange(c.w_samples, dtype=float)
@@ -248,7 +249,8 @@ class DWA:
                     - obs.obstacle_radii[:, None, None] - rr)  # (m, n, T)
             closest = gaps.min(axis=2)  # (m, n): each disc's closest approach to each sample
             c_moving = closest.min(axis=0)
-            here_moving = float((np.linalg.norm(obs.obstacle_positions - pose[:2], axis=1)
+            to_disc = obs.obstacle_positions - pose[:2]
+            here_moving = float((np.sqrt(to_disc[:, 0] ** 2 + to_disc[:, 1] ** 2)
                                  - obs.obstacle_radii - rr).min())
         else:
             c_moving = np.full(len(V), np.inf)
@@ -259,7 +261,7 @@ class DWA:
         soft = arc_static >= min(c.static_margin, here_static) - 1e-9
         hard = arc_static >= min(HARD_FLOOR, here_static) - 1e-9
         dyn = arc_moving >= need_d
-        risk = (self._risk(obs, traj, V, times, gaps, closest) if (c.adaptive_weights and m)
+        risk = (self._risk(obs, traj, V, P, gaps, closest) if (c.adaptive_weights and m)
                 else np.zeros(len(V)))
         ctx = ScoringContext(traj=traj, v=V, w=W, subgoal=subgoal,
                              clearance=np.minimum(c_static, c_moving), risk=risk,
@@ -323,7 +325,10 @@ class DWA:
         if not len(obs.obstacle_radii):
             return np.full(arc.shape[0], np.inf)
         # Against the discs every second step (0.2 s): they move at most ~0.2 m in that time.
-        times = self.config.predict_dt * np.arange(1, arc.shape[1] + 1)[::2]
+        S = arc.shape[1]
+        times = self._arc_times.get(S)
+        if times is None:
+            times = self._arc_times[S] = self.config.predict_dt * np.arange(1, S + 1)[::2]
         P = self._obstacles_at(obs, times)  # (m, S')
         # The closest distance along each arc first, then the radii: subtracting a constant is
         # monotone, so the minimum is the same, on a fifth of the values.
@@ -331,17 +336,17 @@ class DWA:
         gaps = closest - obs.obstacle_radii[:, None] - self.robot_radius
         return np.asarray(gaps.min(axis=0), dtype=float)
 
-    def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, times: FloatArray,
+    def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, P: np.ndarray,
               gaps: FloatArray, gap: FloatArray) -> FloatArray:
         """r_c = max over discs of c_rep · c_v (SPEC §6, Eq. (29)), each disc taken at its
         closest approach to the sample's trajectory over the horizon (``gaps (m, n, T)``, whose
-        minimum over the horizon is ``gap (m, n)``)."""
+        minimum over the horizon is ``gap (m, n)``; the discs' centres ``P (m, T)`` complex)."""
         c = self.config
         m, n, _ = gaps.shape
         k = gaps.argmin(axis=2)  # (m, n): the step of closest approach
         state = traj[np.arange(n)[None, :], k]  # (m, n, 3)
-        P = self._obstacles_at(obs, times)[np.arange(m)[:, None], k]  # (m, n) complex
-        rel_x, rel_y = P.real - state[..., 0], P.imag - state[..., 1]  # obstacle − robot
+        at = P[np.arange(m)[:, None], k]  # (m, n) complex: each disc at its closest approach
+        rel_x, rel_y = at.real - state[..., 0], at.imag - state[..., 1]  # obstacle − robot
         heading = state[..., 2]
         alpha = np.abs((np.arctan2(rel_y, rel_x) - heading + np.pi) % (2 * np.pi) - np.pi)
         c_rep = repulsive_risk(gap, alpha, c.k_rep, c.rho0)
