@@ -8,6 +8,8 @@ search's violation is *sampled* (cheap); the exact rule decides the archive and 
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +27,14 @@ def path_lengths(paths: Paths) -> FloatArray:
     dx = paths[:, 1:, 0] - paths[:, :-1, 0]
     dy = paths[:, 1:, 1] - paths[:, :-1, 1]
     return np.asarray(np.sqrt(dx * dx + dy * dy).sum(axis=1), dtype=float)
+
+
+@functools.lru_cache(maxsize=MAX_PIECES)
+def _piece_midpoints(S: int) -> FloatArray:
+    """``(S, 1)``: the pieces' midpoints as fractions of their segment (read-only, cached)."""
+    t = ((np.arange(S) + 0.5) / S)[:, None]
+    t.setflags(write=False)
+    return t
 
 
 def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5) -> FloatArray:
@@ -53,8 +63,8 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     uy = (paths[..., 1] - grid.origin[1]) * scale
     dx, dy = ux[:, 1:] - ux[:, :-1], uy[:, 1:] - uy[:, :-1]
     seg_len = np.sqrt(dx * dx + dy * dy)  # (n, k-1) cells
-    S = min(MAX_PIECES, max(1, int(np.ceil(float(seg_len.max(initial=0.0)) / step_cells))))
-    t = ((np.arange(S) + 0.5) / S)[:, None]
+    S = min(MAX_PIECES, max(1, math.ceil(float(seg_len.max(initial=0.0)) / step_cells)))
+    t = _piece_midpoints(S)
     # Flat contiguous segment axis (n·(k-1),), so each piece is one long inner loop.
     # Pieces in the padded grid's units (shifted by one, so that its ring, off the map, counts
     # as occupied): the shift is made on the segments' starts rather than on every piece.

@@ -233,7 +233,7 @@ class DBOOptimizer(PopulationOptimizer):
     def _advance(self, X: FloatArray, F: FloatArray) -> None:
         Xn, Fn = self.packed(X), self.packed(F)
         self.X_last, self.F_last = Xn, Fn
-        self.X_prev = self.X.copy()
+        self.X_prev = self.X  # not a copy: self.X is replaced below, never written in place
         better = Fn < self.F
         self.X = np.where(better[..., None], Xn, self.X)
         self.F = np.where(better, Fn, self.F)
