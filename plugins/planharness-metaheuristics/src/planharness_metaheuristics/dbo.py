@@ -187,16 +187,17 @@ class DBOOptimizer(PopulationOptimizer):
         self.X_prev = self.X.copy()
         self.X_last = self.X.copy()  # positions evaluated last (for X* and X^w)
         self.F_last = self.F.copy()
+        self._packs = np.arange(len(self.X))
 
     def _infill(self, t: int, rng: np.random.Generator) -> FloatArray:
         c = self.config
         P, m, d = self.X.shape
         T = self.max_iterations
-        p = np.arange(P)
+        p = self._packs
         # X*: best of the last evaluated positions; X^w: their worst; X^b: best so far (per pack).
-        X_star = self.X_last[p, np.argmin(self.F_last, axis=1)][:, None]
-        X_worst = self.X_last[p, np.argmax(self.F_last, axis=1)][:, None]
-        X_best = self.best()[0][:, None]
+        X_star = self.X_last[p, self.F_last.argmin(axis=1)][:, None]
+        X_worst = self.X_last[p, self.F_last.argmax(axis=1)][:, None]
+        X_best = self.X[p, self.F.argmin(axis=1)][:, None]  # best(), without its values
         n_roll, n_brood, n_small, _ = self.roles
         s1, s2, s3 = n_roll, n_roll + n_brood, n_roll + n_brood + n_small
         X, Xp = self.X, self.X_prev
