@@ -7,6 +7,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from planharness._typing import FloatArray
+from planharness.arrays import clip
 from planharness.maps.grid import OccupancyGrid
 
 _HALF_DIAGONAL = np.sqrt(0.5)
@@ -127,10 +128,9 @@ def clearance_lookup_xy(grid: OccupancyGrid, x: FloatArray, y: FloatArray) -> Fl
     # trailing axis of 2 is several times slower.
     u = (x - grid.origin[0]) / h
     v = (y - grid.origin[1]) / h
-    # Into [-1, n - 1): -1 is the zero ring, so a point off the map reads 0 with no mask. Two
-    # ufuncs: np.clip's Python wrapper costs more than the clipping at a few hundred points.
-    np.minimum(np.maximum(u, -1.0, out=u), u_max, out=u)
-    np.minimum(np.maximum(v, -1.0, out=v), v_max, out=v)
+    # Into [-1, n - 1): -1 is the zero ring, so a point off the map reads 0 with no mask.
+    clip(u, -1.0, u_max, out=u)
+    clip(v, -1.0, v_max, out=v)
     j, i = np.floor(u), np.floor(v)
     fu, fv = u - j, v - i
     k = i.astype(np.intp) * row

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planharness._typing import FloatArray, Paths
+from planharness.arrays import clip
 from planharness.maps.grid import OccupancyGrid
 
 #: Upper bound on pieces per segment in :func:`sampled_violation`.
@@ -78,8 +79,8 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     near_map = (ux.min() >= -0.25 and uy.min() >= -0.25
                 and ux.max() <= grid.width + 0.25 and uy.max() <= grid.height + 0.25)
     if not near_map:
-        np.clip(u, 0.5, grid.width + 1.5, out=u)
-        np.clip(v, 0.5, grid.height + 1.5, out=v)
+        clip(u, 0.5, grid.width + 1.5, out=u)
+        clip(v, 0.5, grid.height + 1.5, out=v)
     idx = v.astype(np.intp)
     idx *= width
     idx += u.astype(np.intp)

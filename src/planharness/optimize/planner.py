@@ -187,7 +187,7 @@ class MetaheuristicPlanner:
         def objective(X: FloatArray) -> FloatArray:
             paths = enc.decode(X)
             F, length, violation = cost(paths)
-            pack = pack_of if len(X) == len(pack_of) else np.arange(len(X)) // m
+            pack = pack_of[: len(X)]
             # Candidates: clean under the sampled measure and shorter than their pack's best.
             better = (violation == 0) & (length < archive.length[pack])
             if better.any():

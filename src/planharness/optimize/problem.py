@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planharness._typing import FloatArray
+from planharness.arrays import clip
 
 Objective = Callable[[FloatArray], FloatArray]
 
@@ -53,5 +54,5 @@ class BoxProblem:
         return F
 
     def clip(self, X: FloatArray) -> FloatArray:
-        """``X`` clipped into the box (two ufuncs: np.clip's wrapper costs more at this size)."""
-        return np.minimum(np.maximum(X, self.lb), self.ub)
+        """``X`` clipped into the box."""
+        return clip(X, self.lb, self.ub)

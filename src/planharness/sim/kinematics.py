@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planharness._typing import FloatArray
+from planharness.arrays import as_complex
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,7 +80,7 @@ def _integrate(out: FloatArray, ds: FloatArray, theta: FloatArray, pose: FloatAr
     Positions are complex numbers while they are summed (one cumulative sum for x and y, on a
     complex view of ``out``: no stacking); the values are those of summing x and y apart.
     """
-    z = out.view(np.complex128)[..., 0]
+    z = as_complex(out)
     np.cumsum(ds * (np.cos(theta) + 1j * np.sin(theta)), axis=-1, out=z)
     z += complex(pose[0], pose[1])
 

@@ -16,6 +16,7 @@ from typing import Literal
 import numpy as np
 
 from planharness._typing import FloatArray
+from planharness.arrays import clip
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -71,8 +72,7 @@ def heading_term(ctx: ScoringContext) -> FloatArray:
 
 def clearance_term(ctx: ScoringContext) -> FloatArray:
     """SPEC §5, Eq. (19): clearance of the predicted trajectory, capped (SPEC §5 Reading)."""
-    # minimum/maximum rather than np.clip, whose Python wrapper costs more at 95 samples.
-    return np.asarray(np.minimum(np.maximum(ctx.clearance, 0.0), ctx.dist_cap), dtype=float)
+    return np.asarray(clip(ctx.clearance, 0.0, ctx.dist_cap), dtype=float)
 
 
 def velocity_term(ctx: ScoringContext) -> FloatArray:

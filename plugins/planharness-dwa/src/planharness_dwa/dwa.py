@@ -24,6 +24,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 
 from planharness._typing import FloatArray, Path
+from planharness.arrays import as_complex, clip
 from planharness.maps.clearance import clearance_lookup
 from planharness.planning import Command, Observation, PlannerSpecs
 from planharness.sim.kinematics import RobotSpec, braking_rollout, rollout
@@ -135,14 +136,6 @@ def registered_critics() -> dict[str, Critic]:
     return critics
 
 
-def _as_complex(a: FloatArray) -> np.ndarray:
-    """``(..., 2)`` float points as ``(...)`` complex numbers, a view when the coordinate pairs
-    are contiguous: distances are then two array operations (subtract, abs) instead of five."""
-    if a.dtype == np.float64 and a.strides[-1] == a.itemsize:
-        return a.view(np.complex128)[..., 0]
-    return a[..., 0] + 1j * a[..., 1]
-
-
 def _linspace(lo: float, hi: float, base: FloatArray) -> FloatArray:
     """``np.linspace(lo, hi, len(base))``, the same values (its arithmetic), without its
     per-call overhead (a tenth of a control step at 5 × 19 samples); ``base = arange(num)``."""
@@ -245,7 +238,7 @@ class DWA:
             # Discs first, horizon steps last (m, n, T): numpy is several times slower when a
             # short axis (m = 3) is the innermost one.
             P = self._obstacles_at(obs, times)  # (m, T) complex
-            gaps = (np.abs(_as_complex(traj[..., :2])[None] - P[:, None])
+            gaps = (np.abs(as_complex(traj[..., :2])[None] - P[:, None])
                     - obs.obstacle_radii[:, None, None] - rr)  # (m, n, T)
             closest = gaps.min(axis=2)  # (m, n): each disc's closest approach to each sample
             c_moving = closest.min(axis=0)
@@ -313,7 +306,7 @@ class DWA:
             centres[..., 1] = pos[:, 1:] + times * vel[:, 1:]
         else:
             centres[...] = pos[:, None, :]
-        return centres.view(np.complex128)[..., 0]
+        return as_complex(centres)
 
     def _braking_gap(self, obs: Observation, arc: FloatArray) -> FloatArray:
         """Smallest gap (m) to a moving disc along each sample's braking arc ``(n, S, 2)``.
@@ -332,7 +325,7 @@ class DWA:
         P = self._obstacles_at(obs, times)  # (m, S')
         # The closest distance along each arc first, then the radii: subtracting a constant is
         # monotone, so the minimum is the same, on a fifth of the values.
-        closest = np.abs(_as_complex(arc)[:, ::2][None] - P[:, None]).min(axis=2)  # (m, n)
+        closest = np.abs(as_complex(arc)[:, ::2][None] - P[:, None]).min(axis=2)  # (m, n)
         gaps = closest - obs.obstacle_radii[:, None] - self.robot_radius
         return np.asarray(gaps.min(axis=0), dtype=float)
 
@@ -378,8 +371,7 @@ class DWA:
                 factor = modulated.get(critic.modulation)
                 if factor is None:
                     sign = -1.0 if critic.modulation == "decrease" else 1.0
-                    # Eqs. (30)–(32); the exponent bounded (minimum/maximum: np.clip costs more).
-                    factor = np.exp(np.minimum(np.maximum(sign * sub.risk, -50.0), 50.0))
+                    factor = np.exp(clip(sign * sub.risk, -50.0, 50.0))  # Eqs. (30)–(32)
                     modulated[critic.modulation] = factor
                 w = weight * factor
             parts[critic.name] = w * term

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from planharness._typing import FloatArray
+from planharness.arrays import clip
 
 
 def f_alpha(alpha: FloatArray) -> FloatArray:
@@ -38,7 +39,7 @@ def velocity_risk(rel_x: FloatArray, rel_y: FloatArray, rel_vx: FloatArray, rel_
     d_co = np.sqrt(rel_x * rel_x + rel_y * rel_y)
     theta_co = np.arctan2(rel_y, rel_x)
     theta_vco = np.arctan2(rel_vy, rel_vx)
-    theta_r = np.arcsin(np.minimum(np.maximum(r_p / np.maximum(d_co, 1e-9), 0.0), 1.0))
+    theta_r = np.arcsin(clip(r_p / np.maximum(d_co, 1e-9), 0.0, 1.0))
     off = np.abs((theta_vco - theta_co + np.pi) % (2 * np.pi) - np.pi)
     inside = off <= theta_r
     v_co = np.sqrt(rel_vx * rel_vx + rel_vy * rel_vy)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from planharness._typing import FloatArray
+from planharness.arrays import clip
 from planharness.maps.clearance import clearance, clearance_lookup, clearance_lookup_xy
 from planharness.maps.collision import path_free
 from planharness.maps.grid import OccupancyGrid
@@ -98,10 +99,8 @@ class SubgoalTracker:
 
     def point_at(self, s: float | FloatArray) -> FloatArray:
         """The path point(s) at arc length ``s`` (scalar or ``(k,)``), clipped to the path."""
-        # minimum/maximum rather than np.clip, whose wrapper costs more than 13 values do.
-        s = np.minimum(np.maximum(np.asarray(s, dtype=float), 0.0), self.cum[-1])
-        i = np.minimum(np.maximum(np.searchsorted(self.cum, s, side="right") - 1, 0),
-                       len(self.seg_len) - 1)
+        s = clip(np.asarray(s, dtype=float), 0.0, self.cum[-1])
+        i = clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.seg_len) - 1)
         f = (s - self.cum[i]) / np.maximum(self.seg_len[i], 1e-12)
         return np.asarray(self.path[i] + f[..., None] * (self.path[i + 1] - self.path[i]), dtype=float)
 
@@ -122,8 +121,7 @@ class SubgoalTracker:
             return np.asarray(self.path[self.node], dtype=float)
         # Project onto every segment; keep the nearest projection at or ahead of the progress.
         px, py = float(position[0]), float(position[1])
-        t = ((px - self._ax) * self._dx + (py - self._ay) * self._dy) / self._len2
-        t = np.minimum(np.maximum(t, 0.0), 1.0)
+        t = clip(((px - self._ax) * self._dx + (py - self._ay) * self._dy) / self._len2, 0.0, 1.0)
         s = self.cum[:-1] + t * self.seg_len
         ex = self._ax + t * self._dx - px  # from the robot to its projection on each segment
         ey = self._ay + t * self._dy - py
