@@ -12,7 +12,7 @@ PLUGINS := $(wildcard plugins/*/pyproject.toml) $(wildcard examples/*/pyproject.
 $(STAMP): pyproject.toml $(PLUGINS)
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -e '.[test,dev]' $(foreach p,$(dir $(PLUGINS)),-e $(p))
+	$(PIP) install -q -e '.[test,dev,fast]' $(foreach p,$(dir $(PLUGINS)),-e $(p))
 	# mealpy 3.0.3 pins numpy<=1.26.0 but runs on numpy 2 (plugins/planharness-mealpy/README.md):
 	# --no-deps keeps the environment's numpy; opfunu, its other requirement, comes with the plugin.
 	$(PIP) install -q --no-deps 'mealpy==3.0.3'

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from planharness.optimize import kernels
 from planharness.planning import Budget, PlanningQuery
 from planharness.planning.solve import postprocess_path, solve_global
 from planharness.plugins import load_registry
@@ -41,7 +42,23 @@ def test_search_time_n50_t100_20x20(benchmark: Any, dense: PlanningQuery, pid: s
     seeds = iter(range(10**6))
     result = benchmark.pedantic(lambda: cls(cfg).plan(dense, PAPER, np.random.default_rng(next(seeds))),
                                 rounds=30, warmup_rounds=2)
-    benchmark.extra_info.update(evaluations=result.n_evaluations, status=result.status.value)
+    benchmark.extra_info.update(evaluations=result.n_evaluations, status=result.status.value,
+                                numba=kernels.compiled())
+
+
+def test_search_time_idbo_numpy_reference(benchmark: Any, dense: PlanningQuery) -> None:
+    """The IDBO search above with the numpy piece count (what runs without the `fast` extra)."""
+    cls = REGISTRY.planner("idbo")
+    cfg = cls.Config(n_pop=50, repair="none")
+    seeds = iter(range(10**6))
+    kernels.select(False)
+    try:
+        result = benchmark.pedantic(
+            lambda: cls(cfg).plan(dense, PAPER, np.random.default_rng(next(seeds))),
+            rounds=30, warmup_rounds=2)
+    finally:
+        kernels.select(True)
+    benchmark.extra_info.update(evaluations=result.n_evaluations, numba=False)
 
 
 def test_postprocess_time_prune_polish(benchmark: Any, dense: PlanningQuery) -> None:

@@ -17,6 +17,7 @@ import numpy as np
 from planharness._typing import FloatArray, Paths
 from planharness.arrays import clip
 from planharness.maps.grid import OccupancyGrid
+from planharness.optimize import kernels
 
 #: Upper bound on pieces per segment in :func:`sampled_violation`.
 MAX_PIECES = 24
@@ -45,8 +46,11 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     piece is longer than ``step_cells`` cells (but at most :data:`MAX_PIECES`, so a batch with one
     very long segment stays cheap); a piece whose midpoint lies in an occupied cell counts its
     whole length. Exact in the limit; it misses corner cuts shorter than a piece,
-    which is why the exact rule decides what enters the archive. One dense broadcast, no gathers
-    but the occupancy lookup.
+    which is why the exact rule decides what enters the archive.
+
+    The per-segment values come from the numba kernel when it is installed
+    (:mod:`planharness.optimize.kernels`), else from :func:`segment_violation`, the reference;
+    they are the same bits, and the sum over each path's segments is numpy's either way.
 
     Parameters
     ----------
@@ -56,6 +60,23 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     Returns
     -------
     (n,) float
+    """
+    kernel = kernels.segment_violation()
+    if kernel is None:
+        per_segment = segment_violation(grid, paths, step_cells)
+    else:
+        per_segment = kernel(np.ascontiguousarray(paths, dtype=float), float(grid.origin[0]),
+                             float(grid.origin[1]), 1.0 / grid.resolution, grid.width,
+                             grid.height, grid.padded().ravel().view(np.uint8),
+                             float(step_cells), MAX_PIECES)
+    return np.asarray(per_segment.sum(axis=1) * grid.resolution, dtype=float)
+
+
+def segment_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5) -> FloatArray:
+    """``(n, k−1)``: each segment's sampled length inside occupied cells, in cells; numpy.
+
+    The reference for :func:`sampled_violation` (see there); the numba kernel computes the same
+    values, operation for operation.
     """
     scale = 1.0 / grid.resolution
     # Coordinates apart, pieces on the leading axis: numpy's inner loops are slow over a short
@@ -88,8 +109,7 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     # Count occupied pieces per segment in uint8 (S <= MAX_PIECES < 256): several times faster
     # than count_nonzero's intp sum.
     hits = np.add.reduce(inside.view(np.uint8), axis=0, dtype=np.uint8)
-    per_segment = hits.reshape(seg_len.shape) / S * seg_len
-    return np.asarray(per_segment.sum(axis=1) * grid.resolution, dtype=float)
+    return np.asarray(hits.reshape(seg_len.shape) / S * seg_len, dtype=float)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

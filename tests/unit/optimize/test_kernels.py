@@ -1,0 +1,70 @@
+"""The compiled violation against its numpy reference: the same bits, so the same searches."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from planharness.maps import OccupancyGrid
+from planharness.optimize import kernels
+from planharness.optimize.costs import sampled_violation, segment_violation
+
+pytest.importorskip("numba")  # the `fast` extra; `make` installs it
+
+
+def _compiled(grid: OccupancyGrid, paths: np.ndarray, step_cells: float) -> np.ndarray:
+    kernel = kernels.select(True) and kernels.segment_violation()
+    assert kernel, "numba is importable, so the kernel must be used"
+    return kernel(np.ascontiguousarray(paths), float(grid.origin[0]), float(grid.origin[1]),
+                  1.0 / grid.resolution, grid.width, grid.height,
+                  grid.padded().ravel().view(np.uint8), step_cells, 24)
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), width=st.integers(1, 40), height=st.integers(1, 40),
+       resolution=st.sampled_from([0.05, 0.25, 1.0, 2.0]), k=st.integers(2, 12),
+       step=st.sampled_from([0.05, 0.5, 1.0]), off_map=st.booleans(), on_edges=st.booleans())
+def test_kernel_equals_numpy_bit_for_bit(seed: int, width: int, height: int, resolution: float,
+                                         k: int, step: float, off_map: bool,
+                                         on_edges: bool) -> None:
+    rng = np.random.default_rng(seed)
+    origin = rng.uniform(-5.0, 5.0, 2)
+    grid = OccupancyGrid(rng.random((height, width)) < 0.4, resolution, origin)
+    margin = 3.0 if off_map else 0.0  # nodes off the map: the clipped branch
+    cells = rng.uniform(-margin, 1.0 + margin, (30, k, 2)) * [width, height]
+    if on_edges:  # nodes on cell edges and corners, where truncation decides
+        cells = np.round(cells * 2.0) / 2.0
+    paths = origin + cells * resolution
+    np.testing.assert_array_equal(_compiled(grid, paths, step),
+                                  segment_violation(grid, paths, step), strict=True)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sampled_violation_is_the_same_either_way(dense_map: OccupancyGrid, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    inside = rng.uniform(0.0, 20.0, size=(50, 8, 2))  # a metaheuristic's population
+    around = rng.uniform(-2.0, 22.0, size=(50, 12, 2))  # off the map, more than 8 segments
+    assert kernels.select(True)
+    fast = [sampled_violation(dense_map, p) for p in (inside, around)]
+    assert not kernels.select(False)
+    try:
+        reference = [sampled_violation(dense_map, p) for p in (inside, around)]
+    finally:
+        kernels.select(True)
+    for a, b in zip(fast, reference, strict=True):
+        assert np.array_equal(a, b) and (a > 0).any()
+
+
+def test_environment_switch_selects_numpy() -> None:
+    code = "from planharness.optimize import kernels; print(kernels.compiled())"
+    for value, expected in (("0", "False"), ("off", "False"), ("1", "True")):
+        env = {**os.environ, kernels.ENV_SWITCH: value}
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        assert out == expected, value
