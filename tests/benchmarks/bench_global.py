@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from planharness.optimize import kernels
+from planharness import kernels
 from planharness.planning import Budget, PlanningQuery
 from planharness.planning.solve import postprocess_path, solve_global
 from planharness.plugins import load_registry

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from planharness import kernels
 from planharness._typing import BoolArray, FloatArray, IntArray
 from planharness.maps.grid import OccupancyGrid, snap_to_lines, touching_cells
 
@@ -91,6 +92,25 @@ def segments_free_uv(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
     Returns
     -------
     (n,) bool
+
+    Runs the numba kernel when it is installed (:mod:`planharness.kernels`: one segment at a
+    time, the same answers), else :func:`segments_free_numpy`.
+    """
+    kernel = kernels.segments_free()
+    if kernel is None:
+        return segments_free_numpy(pad, a, b)
+    a = np.ascontiguousarray(a, dtype=float).reshape(-1, 2)
+    b = np.ascontiguousarray(b, dtype=float).reshape(-1, 2)
+    if a.shape != b.shape:
+        raise ValueError(f"a and b must have the same shape, got {a.shape} and {b.shape}")
+    return np.asarray(kernel(np.ascontiguousarray(pad).view(np.uint8), a, b), dtype=bool)
+
+
+def segments_free_numpy(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
+    """:func:`segments_free_uv` in numpy over the whole batch: the reference.
+
+    Vectorised over the batch's crossings; its fixed cost (about 100 µs) dominates calls on a
+    few segments, which is what the numba kernel is for.
     """
     a = snap_to_lines(np.asarray(a, dtype=float).reshape(-1, 2))
     b = snap_to_lines(np.asarray(b, dtype=float).reshape(-1, 2))

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planharness import kernels
 from planharness._typing import FloatArray, Paths
 from planharness.arrays import clip
 from planharness.maps.grid import OccupancyGrid
-from planharness.optimize import kernels
 
 #: Upper bound on pieces per segment in :func:`sampled_violation`.
 MAX_PIECES = 24
@@ -49,7 +49,7 @@ def sampled_violation(grid: OccupancyGrid, paths: Paths, step_cells: float = 0.5
     which is why the exact rule decides what enters the archive.
 
     The per-segment values come from the numba kernel when it is installed
-    (:mod:`planharness.optimize.kernels`), else from :func:`segment_violation`, the reference;
+    (:mod:`planharness.kernels`), else from :func:`segment_violation`, the reference;
     they are the same bits, and the sum over each path's segments is numpy's either way.
 
     Parameters

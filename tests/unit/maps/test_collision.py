@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from planharness.maps import OccupancyGrid, path_free, segments_free
-from planharness.maps.collision import paths_free
+from planharness.maps.collision import paths_free, segments_free_numpy
 
 from .slow_rule import segment_free_slow
 
@@ -95,9 +95,11 @@ def grid_and_segments(draw: st.DrawFn, quantum: int | None = None
 @given(grid_and_segments())
 def test_batched_rule_agrees_with_slow_rule(case: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
     occ, a, b = case
-    got = segments_free(OccupancyGrid(occ), a, b)
+    grid = OccupancyGrid(occ)
+    got = segments_free(grid, a, b)  # the numba kernel under `make test`
     want = [segment_free_slow(occ, tuple(p), tuple(q)) for p, q in zip(a, b, strict=True)]
     assert got.tolist() == want
+    assert segments_free_numpy(grid.padded(), a, b).tolist() == want  # the numpy reference
 
 
 @settings(max_examples=300, deadline=None)

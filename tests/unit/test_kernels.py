@@ -1,4 +1,4 @@
-"""The compiled violation against its numpy reference: the same bits, so the same searches."""
+"""The numba kernels against their numpy references: the same bits, so the same plans."""
 
 from __future__ import annotations
 
@@ -11,9 +11,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from planharness import kernels
 from planharness.maps import OccupancyGrid
-from planharness.optimize import kernels
+from planharness.maps.collision import segments_free_numpy
 from planharness.optimize.costs import sampled_violation, segment_violation
+
+from .maps.test_collision import grid_and_segments
 
 pytest.importorskip("numba")  # the `fast` extra; `make` installs it
 
@@ -62,9 +65,42 @@ def test_sampled_violation_is_the_same_either_way(dense_map: OccupancyGrid, seed
 
 
 def test_environment_switch_selects_numpy() -> None:
-    code = "from planharness.optimize import kernels; print(kernels.compiled())"
+    code = "from planharness import kernels; print(kernels.compiled())"
     for value, expected in (("0", "False"), ("off", "False"), ("1", "True")):
         env = {**os.environ, kernels.ENV_SWITCH: value}
         out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                              text=True, check=True).stdout.strip()
         assert out == expected, value
+
+
+# -- the exact rule ----------------------------------------------------------------------------
+def _rule_both(grid: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> tuple[list[bool], list[bool]]:
+    kernel = kernels.select(True) and kernels.segments_free()
+    assert kernel, "numba is importable, so the kernel must be used"
+    pad = grid.padded()
+    a_uv, b_uv = grid.to_grid_units(a), grid.to_grid_units(b)
+    return (kernel(pad.view(np.uint8), a_uv, b_uv).tolist(),
+            segments_free_numpy(pad, a_uv, b_uv).tolist())
+
+
+@settings(max_examples=300, deadline=None)
+@given(grid_and_segments())
+def test_rule_kernel_equals_numpy_on_lattice_segments(case: tuple[np.ndarray, ...]) -> None:
+    # Endpoints on a lattice of 1/q cells: corners, faces, vertices, lines, zero length, off map.
+    occ, a, b = case
+    grid = OccupancyGrid(occ, resolution=0.5, origin=np.array([-2.0, 1.0]))
+    fast, reference = _rule_both(grid, grid.to_world(a), grid.to_world(b))
+    assert fast == reference
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_rule_kernel_equals_numpy_on_random_segments(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    grid = OccupancyGrid(rng.random((23, 31)) < 0.3, 0.2, rng.uniform(-3.0, 3.0, 2))
+    x0, x1, y0, y1 = grid.extent
+    pts = rng.uniform([x0 - 0.3, y0 - 0.3], [x1 + 0.3, y1 + 0.3], (4000, 2))
+    pts[:50] = np.nan  # not free, as in the batched rule
+    pts[50:60] = np.inf
+    with np.errstate(invalid="ignore"):  # the numpy reference warns on inf - inf
+        fast, reference = _rule_both(grid, pts[:2000], pts[2000:])
+    assert fast == reference and 0 < sum(fast) < 2000
