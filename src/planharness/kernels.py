@@ -202,6 +202,10 @@ def _segments_free_loop(pad: Any, a: Any, b: Any) -> Any:
 # -- compilation and choice ---------------------------------------------------------------------
 NAMES = ("segment_violation", "segments_free")
 
+#: The scalar helpers as plain Python (the numpy choice's scalar rule, and what numba compiles).
+_PYTHON_HELPERS: dict[str, Callable[..., Any]] = {
+    "_snap": _snap, "_cell": _cell, "_point_touches_free": _point_touches_free,
+    "_segment_free": _segment_free}
 #: The numba loops, compiled (or loaded from the disk cache) once per process.
 _numba_loops: dict[str, Kernel] | None = None
 #: What the callers get: name -> loop, or ``None`` for the numpy reference; empty until decided.
@@ -224,8 +228,8 @@ def _numba() -> dict[str, Kernel] | None:
         # numba calls only compiled functions: the helpers become their compiled selves (same
         # results from Python), then the loops are compiled around them.
         g = globals()
-        for helper in ("_snap", "_cell", "_point_touches_free", "_segment_free"):
-            g[helper] = jit(g[helper])
+        for helper in _PYTHON_HELPERS:
+            g[helper] = jit(_PYTHON_HELPERS[helper])
         _numba_loops = {"segment_violation": jit(_segment_violation_loop),
                         "segments_free": jit(_segments_free_loop)}
     return _numba_loops
@@ -262,6 +266,21 @@ def segments_free() -> Kernel | None:
     Called as ``(padded_uint8, a_uv, b_uv)``; see :func:`_segments_free_loop`.
     """
     return _get("segments_free")
+
+
+def scalar_rule() -> tuple[Callable[[float], float], Callable[..., bool], Callable[..., bool]]:
+    """``(snap, segment_free, point_touches_free)``: the exact rule for one segment or point.
+
+    ``segment_free(pad, u0, v0, u1, v1)`` and ``point_touches_free(pad, u, v)`` take snapped
+    grid units and the padded occupancy as uint8 (:class:`planharness.maps.collision.ScalarRule`
+    wraps them in world coordinates). Compiled when :func:`compiled`, plain Python otherwise.
+    """
+    names = ("_snap", "_segment_free", "_point_touches_free")
+    if compiled():
+        g = globals()
+        return g[names[0]], g[names[1]], g[names[2]]
+    return (_PYTHON_HELPERS[names[0]], _PYTHON_HELPERS[names[1]],
+            _PYTHON_HELPERS[names[2]])
 
 
 def compiled() -> bool:

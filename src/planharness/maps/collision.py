@@ -21,8 +21,6 @@ work on their own subset.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from planharness import kernels
@@ -215,89 +213,33 @@ def _point_touches_free(pad: BoolArray, p: FloatArray) -> BoolArray:
 
 
 class ScalarRule:
-    """The exact rule for one segment at a time, in plain Python (for per-motion callbacks).
+    """The exact rule for one segment or point at a time, in world coordinates.
 
-    OMPL asks about one motion per call; the batched kernel's fixed numpy overhead (tens of µs)
-    would dominate. This walks the same crossings with Python floats and gives the same answers
-    (a hypothesis test checks it against :func:`segments_free`).
+    For per-motion callbacks: OMPL asks about one motion per call, where the batched numpy
+    rule's fixed cost (about 100 µs) would dominate. It runs the scalar functions of
+    :mod:`planharness.kernels` (compiled by numba when installed, plain Python otherwise), the
+    ones the batched kernel loops over; a hypothesis test checks it against :func:`segments_free`.
     """
 
     def __init__(self, grid: OccupancyGrid) -> None:
-        pad = grid.padded()
-        self._rows = [bytes(r) for r in pad.astype(np.uint8).tolist()]  # row-major, padded
+        self._pad = np.ascontiguousarray(grid.padded()).view(np.uint8)
         self._w, self._h = grid.width, grid.height
         self._res = grid.resolution
         self._x0, self._y0 = float(grid.origin[0]), float(grid.origin[1])
-
-    def _occ(self, i: int, j: int) -> bool:
-        return self._rows[i + 1][j + 1] == 1
-
-    @staticmethod
-    def _snap(x: float) -> float:
-        r = round(x)
-        return float(r) if abs(x - r) < 1e-9 else x
+        self._snap, self._segment, self._point = kernels.scalar_rule()
+        # One call each, so that numba loads its compiled code now, not inside a planner's
+        # time budget (and before a fork, so that children inherit it).
+        self.segment_free(self._x0, self._y0, self._x0, self._y0)
+        self.point_free(self._x0, self._y0)
 
     def point_free(self, x: float, y: float) -> bool:
         u = self._snap((x - self._x0) / self._res)
         v = self._snap((y - self._y0) / self._res)
-        if u < 0 or v < 0 or u > self._w or v > self._h:
+        if not (0 <= u <= self._w and 0 <= v <= self._h):
             return False
-        j, i = math.floor(u), math.floor(v)
-        js = (j, j - 1) if u == j else (j,)
-        is_ = (i, i - 1) if v == i else (i,)
-        return any(not self._occ(min(ii, self._h), min(jj, self._w)) for ii in is_ for jj in js)
+        return bool(self._point(self._pad, u, v))
 
     def segment_free(self, ax: float, ay: float, bx: float, by: float) -> bool:
-        s = self._snap
-        u0, v0 = s((ax - self._x0) / self._res), s((ay - self._y0) / self._res)
-        u1, v1 = s((bx - self._x0) / self._res), s((by - self._y0) / self._res)
-        w, h = self._w, self._h
-        if min(u0, u1) < 0 or min(v0, v1) < 0 or max(u0, u1) > w or max(v0, v1) > h:
-            return False
-        du, dv = u1 - u0, v1 - v0
-        if du == 0 and dv == 0:
-            return self.point_free(ax, ay)
-        occ = self._occ
-        crossed = False
-        for axis in (0, 1):
-            a_ax, d_ax = (u0, du) if axis == 0 else (v0, dv)
-            a_ot, d_ot = (v0, dv) if axis == 0 else (u0, du)
-            lo, hi = min(a_ax, a_ax + d_ax), max(a_ax, a_ax + d_ax)
-            first, last = math.floor(lo) + 1, math.ceil(hi) - 1
-            up_ax, up_ot = d_ax > 0, d_ot > 0
-
-            def cell(al: int, ot: int, axis: int = axis) -> bool:
-                return occ(ot, al) if axis == 0 else occ(al, ot)
-
-            for k in range(first, last + 1):
-                crossed = True
-                wv = s(a_ot + (k - a_ax) / d_ax * d_ot)
-                if wv != round(wv):
-                    wf = math.floor(wv)
-                    if cell(k - 1, wf) or cell(k, wf):
-                        return False
-                    continue
-                wi = round(wv)
-                sw, se, nw, ne = cell(k - 1, wi - 1), cell(k, wi - 1), cell(k - 1, wi), cell(k, wi)
-                if (sw and ne and not se and not nw) or (se and nw and not sw and not ne):
-                    return False
-                if d_ot != 0:
-                    ahead = (ne if up_ot else se) if up_ax else (nw if up_ot else sw)
-                    behind = (sw if up_ot else nw) if up_ax else (se if up_ot else ne)
-                    if ahead or behind:
-                        return False
-            # Rule 2: lying on a grid line of constant `other` coordinate.
-            if d_ot == 0 and d_ax != 0 and a_ot == round(a_ot):
-                line = round(a_ot)
-                for e in range(math.floor(lo), math.ceil(hi)):
-                    if axis == 0 and occ(line - 1, e) and occ(line, e):
-                        return False
-                    if axis == 1 and occ(e, line - 1) and occ(e, line):
-                        return False
-                return True
-        if not crossed:
-            um, vm = (u0 + u1) / 2, (v0 + v1) / 2
-            on_line = (du == 0 and u0 == round(u0)) or (dv == 0 and v0 == round(v0))
-            if not on_line and occ(math.floor(vm), math.floor(um)):
-                return False
-        return True
+        s, x0, y0, res = self._snap, self._x0, self._y0, self._res
+        return bool(self._segment(self._pad, s((ax - x0) / res), s((ay - y0) / res),
+                                  s((bx - x0) / res), s((by - y0) / res)))

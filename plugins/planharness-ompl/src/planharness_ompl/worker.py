@@ -59,7 +59,7 @@ def _camel(name: str) -> str:
     return "".join(part[:1].upper() + part[1:] for part in name.split("_"))
 
 
-def _solve(job: OmplJob) -> OmplOutcome:
+def _solve(job: OmplJob, rule: ScalarRule) -> OmplOutcome:
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -76,7 +76,6 @@ def _solve(job: OmplJob) -> OmplOutcome:
     bounds.setHigh(1, y1)
     space.setBounds(bounds)
     ss = og.SimpleSetup(space)
-    rule = ScalarRule(grid)  # one motion per call: plain Python beats numpy's fixed overhead
     ss.setStateValidityChecker(lambda s: rule.point_free(s[0], s[1]))
     si = ss.getSpaceInformation()
     counter = {"checks": 0}
@@ -132,11 +131,11 @@ def _solve(job: OmplJob) -> OmplOutcome:
     return out
 
 
-def _child(job: OmplJob, conn: Any) -> None:
+def _child(job: OmplJob, rule: ScalarRule, conn: Any) -> None:
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 2)  # OMPL and nanobind write to stderr; the user's terminal stays clean
     try:
-        outcome = _solve(job)
+        outcome = _solve(job, rule)
     except Exception as exc:
         tb = traceback.extract_tb(exc.__traceback__)
         where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
@@ -153,12 +152,15 @@ def run_in_child(job: OmplJob) -> OmplOutcome:
     A bare ``os.fork``, not ``multiprocessing.Process``: the workers of a dask cluster are
     daemonic processes, and multiprocessing refuses to start children of daemons.
     """
+    # The exact rule is built (its compiled code loaded) before the fork: once per process, not
+    # once per plan, and outside the child's time budget.
+    rule = ScalarRule(job.grid)
     receiver, sender = multiprocessing.Pipe(duplex=False)
     pid = os.fork()
     if pid == 0:  # the child: plan, send, and leave without running the parent's cleanup
         try:
             receiver.close()
-            _child(job, sender)
+            _child(job, rule, sender)
         finally:
             os._exit(1)
     sender.close()
