@@ -235,19 +235,25 @@ def _numba() -> dict[str, Kernel] | None:
     return _numba_loops
 
 
-def select(use_numba: bool) -> bool:
-    """Choose for this process: the numba kernels (if numba is importable) or the numpy
-    references. Returns :func:`compiled`. For benchmarks and tests that time or compare both;
-    results are the same either way.
-    """
+def _choose(use_numba: bool) -> None:
     loops = _numba() if use_numba else None
     _chosen.update({name: None if loops is None else loops[name] for name in NAMES})
-    return compiled()
+
+
+def select(use_numba: bool) -> bool:
+    """Choose for this process: the numba kernels (if numba is importable) or the numpy
+    references. Returns the previous choice (:func:`compiled` before the call), so that
+    ``previous = select(False); ...; select(previous)`` restores it. For benchmarks and tests
+    that time or compare both; results are the same either way.
+    """
+    previous = compiled()
+    _choose(use_numba)
+    return previous
 
 
 def _get(name: str) -> Kernel | None:
     if not _chosen:
-        select(not _switched_off())
+        _choose(not _switched_off())
     return _chosen[name]
 
 
@@ -287,3 +293,22 @@ def compiled() -> bool:
     """Whether this process runs the numba kernels: numba installed and :data:`ENV_SWITCH` not
     off, decided on first use, or as :func:`select` chose."""
     return _get("segments_free") is not None
+
+
+def describe() -> str:
+    """What the hot loops run as, for provenance: ``"numba 0.68.1"`` or ``"numpy (why)"``.
+
+    Reads the choice if it is made, and otherwise predicts it without importing numba.
+    """
+    from importlib import metadata
+
+    try:
+        version = metadata.version("numba")
+    except metadata.PackageNotFoundError:
+        return "numpy (numba not installed)"
+    if _chosen:
+        return f"numba {version}" if compiled() else "numpy (selected)"
+    if _switched_off():
+        return f"numpy ({ENV_SWITCH} is off)"
+    return f"numba {version}"
+

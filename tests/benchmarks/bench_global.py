@@ -51,13 +51,13 @@ def test_search_time_idbo_numpy_reference(benchmark: Any, dense: PlanningQuery) 
     cls = REGISTRY.planner("idbo")
     cfg = cls.Config(n_pop=50, repair="none")
     seeds = iter(range(10**6))
-    kernels.select(False)
+    previous = kernels.select(False)
     try:
         result = benchmark.pedantic(
             lambda: cls(cfg).plan(dense, PAPER, np.random.default_rng(next(seeds))),
             rounds=30, warmup_rounds=2)
     finally:
-        kernels.select(True)
+        kernels.select(previous)
     benchmark.extra_info.update(evaluations=result.n_evaluations, numba=False)
 
 

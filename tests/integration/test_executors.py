@@ -61,6 +61,7 @@ def test_results_do_not_depend_on_the_executor(tmp_path: Path, executor: str, wo
 
 def test_harness_run_on_an_existing_dask_cluster(tmp_path: Path) -> None:
     """``--scheduler ADDR``: the CLI connects to a cluster it did not start."""
+    import json
     import os
     import subprocess
     import sys
@@ -79,6 +80,7 @@ def test_harness_run_on_an_existing_dask_cluster(tmp_path: Path) -> None:
     with ResultStore(tmp_path / "d" / "results.sqlite", create=False) as store:
         camp = store.campaigns()
     assert camp["executor"].tolist() == ["dask"]
+    assert json.loads(camp["provenance"].iloc[0])["kernels"].startswith("numba ")  # `fast` extra
     bad = subprocess.run([harness, "run", str(SMOKE), "--out", str(tmp_path / "e"),
                           "--scheduler", "tcp://127.0.0.1:9", "--quiet"], capture_output=True,
                          text=True, check=False, timeout=120)

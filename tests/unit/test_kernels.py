@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
+from importlib import metadata
 
 import numpy as np
 import pytest
@@ -21,9 +24,20 @@ from .maps.test_collision import grid_and_segments
 pytest.importorskip("numba")  # the `fast` extra; `make` installs it
 
 
+@contextlib.contextmanager
+def choice(use_numba: bool) -> Iterator[None]:
+    """Run the block with the numba kernels or the numpy references, then restore the choice."""
+    previous = kernels.select(use_numba)
+    try:
+        yield
+    finally:
+        kernels.select(previous)
+
+
 def _compiled(grid: OccupancyGrid, paths: np.ndarray, step_cells: float) -> np.ndarray:
-    kernel = kernels.select(True) and kernels.segment_violation()
-    assert kernel, "numba is importable, so the kernel must be used"
+    with choice(True):
+        kernel = kernels.segment_violation()
+    assert kernel is not None, "numba is importable, so the kernel must be used"
     return kernel(np.ascontiguousarray(paths), float(grid.origin[0]), float(grid.origin[1]),
                   1.0 / grid.resolution, grid.width, grid.height,
                   grid.padded().ravel().view(np.uint8), step_cells, 24)
@@ -53,30 +67,33 @@ def test_sampled_violation_is_the_same_either_way(dense_map: OccupancyGrid, seed
     rng = np.random.default_rng(seed)
     inside = rng.uniform(0.0, 20.0, size=(50, 8, 2))  # a metaheuristic's population
     around = rng.uniform(-2.0, 22.0, size=(50, 12, 2))  # off the map, more than 8 segments
-    assert kernels.select(True)
-    fast = [sampled_violation(dense_map, p) for p in (inside, around)]
-    assert not kernels.select(False)
-    try:
+    with choice(True):
+        assert kernels.compiled()
+        fast = [sampled_violation(dense_map, p) for p in (inside, around)]
+    with choice(False):
+        assert not kernels.compiled()
         reference = [sampled_violation(dense_map, p) for p in (inside, around)]
-    finally:
-        kernels.select(True)
     for a, b in zip(fast, reference, strict=True):
         assert np.array_equal(a, b) and (a > 0).any()
 
 
-def test_environment_switch_selects_numpy() -> None:
-    code = "from planharness import kernels; print(kernels.compiled())"
-    for value, expected in (("0", "False"), ("off", "False"), ("1", "True")):
+def test_environment_switch_selects_numpy_and_provenance_says_which() -> None:
+    code = ("from planharness import kernels; before = kernels.describe(); "
+            "print(before, kernels.compiled(), kernels.describe(), sep='|')")
+    for value, expected in (("0", "numpy (PLANHARNESS_NUMBA is off)|False|numpy (selected)"),
+                            ("off", "numpy (PLANHARNESS_NUMBA is off)|False|numpy (selected)"),
+                            ("1", "numba {v}|True|numba {v}")):
         env = {**os.environ, kernels.ENV_SWITCH: value}
         out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                              text=True, check=True).stdout.strip()
-        assert out == expected, value
+        assert out == expected.format(v=metadata.version("numba")), value
 
 
 # -- the exact rule ----------------------------------------------------------------------------
 def _rule_both(grid: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> tuple[list[bool], list[bool]]:
-    kernel = kernels.select(True) and kernels.segments_free()
-    assert kernel, "numba is importable, so the kernel must be used"
+    with choice(True):
+        kernel = kernels.segments_free()
+    assert kernel is not None, "numba is importable, so the kernel must be used"
     pad = grid.padded()
     a_uv, b_uv = grid.to_grid_units(a), grid.to_grid_units(b)
     return (kernel(pad.view(np.uint8), a_uv, b_uv).tolist(),

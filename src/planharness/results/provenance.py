@@ -28,7 +28,7 @@ def provenance(registry: PluginRegistry, suite_path: Path, suite_sha256: str, ex
     """Everything a reader needs to know where the numbers came from."""
     import scipy
 
-    from planharness import __version__
+    from planharness import __version__, kernels
 
     pm = registry.pluginmanager
     plugins = {name: {"distribution": dist, "version": version}
@@ -42,6 +42,7 @@ def provenance(registry: PluginRegistry, suite_path: Path, suite_sha256: str, ex
         "python": sys.version.split()[0],
         "numpy": np.__version__,
         "scipy": scipy.__version__,
+        "kernels": kernels.describe(),  # numba or numpy: the same results, not the same times
         "platform": platform.platform(),
         "machine": platform.machine(),
         "processor": platform.processor(),
