@@ -37,6 +37,12 @@ def test_segments_free_one_population_of_paths(benchmark: Any, dense: OccupancyG
     benchmark(segments_free, dense, a, b)
 
 
+def test_segments_free_one_segment(benchmark: Any, dense: OccupancyGrid) -> None:
+    """One segment per call, as the repairs, pruning and polishing ask (numpy: fixed cost)."""
+    a, b = np.array([[0.5, 0.5]]), np.array([[19.5, 19.5]])
+    benchmark(segments_free, dense, a, b)
+
+
 def test_astar_20x20_dense(benchmark: Any, dense: OccupancyGrid) -> None:
     q = PlanningQuery(dense, np.array([0.5, 0.5]), np.array([19.5, 19.5]))
     benchmark(AStar().plan, q, Budget(), np.random.default_rng(0))
