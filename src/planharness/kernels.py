@@ -32,16 +32,12 @@ from typing import Any
 
 import numpy as np
 
+from planharness.maps.grid import SNAP_TOLERANCE
+
 #: ``PLANHARNESS_NUMBA=0`` (or ``false``, ``no``, ``off``) selects the numpy reference.
 ENV_SWITCH = "PLANHARNESS_NUMBA"
 
-#: The rule's snapping tolerance (:data:`planharness.maps.grid.SNAP_TOLERANCE`).
-SNAP_TOLERANCE = 1e-9
-
 Kernel = Callable[..., np.ndarray]
-
-#: name -> compiled loop; empty until first use (or :func:`select`), ``None`` values when off.
-_compiled: dict[str, Kernel | None] = {}
 
 
 def _segment_violation_loop(paths: Any, ox: float, oy: float, scale: float, width: int,
@@ -224,15 +220,21 @@ def _numba() -> dict[str, Kernel] | None:
             import numba
         except ImportError:
             return None
-        jit = numba.njit(cache=True, nogil=True)
-        # numba calls only compiled functions: the helpers become their compiled selves (same
-        # results from Python), then the loops are compiled around them.
-        g = globals()
-        for helper in _PYTHON_HELPERS:
-            g[helper] = jit(_PYTHON_HELPERS[helper])
-        _numba_loops = {"segment_violation": jit(_segment_violation_loop),
-                        "segments_free": jit(_segments_free_loop)}
+        try:
+            _numba_loops = _jit_all(numba.njit(cache=True, nogil=True))
+        except RuntimeError:  # no writable cache directory anywhere: compile in memory
+            _numba_loops = _jit_all(numba.njit(cache=False, nogil=True))
     return _numba_loops
+
+
+def _jit_all(jit: Callable[[Callable[..., Any]], Any]) -> dict[str, Kernel]:
+    # numba calls only compiled functions: the helpers become their compiled selves (the same
+    # results from Python), then the loops are compiled around them.
+    g = globals()
+    for helper in _PYTHON_HELPERS:
+        g[helper] = jit(_PYTHON_HELPERS[helper])
+    return {"segment_violation": jit(_segment_violation_loop),
+            "segments_free": jit(_segments_free_loop)}
 
 
 def _choose(use_numba: bool) -> None:
