@@ -80,7 +80,9 @@ def test_harness_run_on_an_existing_dask_cluster(tmp_path: Path) -> None:
     with ResultStore(tmp_path / "d" / "results.sqlite", create=False) as store:
         camp = store.campaigns()
     assert camp["executor"].tolist() == ["dask"]
-    assert json.loads(camp["provenance"].iloc[0])["kernels"].startswith("numba ")  # `fast` extra
+    # What the hot loops ran as: numba under `make test` (the `fast` extra) unless switched off.
+    off = os.environ.get("PLANHARNESS_NUMBA", "1").lower() in ("0", "false", "no", "off")
+    assert json.loads(camp["provenance"].iloc[0])["kernels"].startswith("numpy" if off else "numba ")
     bad = subprocess.run([harness, "run", str(SMOKE), "--out", str(tmp_path / "e"),
                           "--scheduler", "tcp://127.0.0.1:9", "--quiet"], capture_output=True,
                          text=True, check=False, timeout=120)
