@@ -82,6 +82,7 @@ def _figures(seeds: int, rrt_seeds: int) -> list[dict[str, Any]]:
             pid = label.split("@")[0]
             cls = REGISTRY.planner(pid)
             feasible, raw, post, wall, post_ms, repaired, search_only = 0, [], [], [], [], 0, 0
+            evaluations: list[int] = []
             for seed in range(n):
                 out = solve_global(cls(cfg if cfg is not None else cls.Config()), q, budget,
                                    planner_rng(seed, pid), postprocess=POST, planner_id=pid)
@@ -91,6 +92,8 @@ def _figures(seeds: int, rrt_seeds: int) -> list[dict[str, Any]]:
                     feasible += 1
                     raw.append(out.raw_length / optimum)
                     post.append(out.length / optimum)
+                if out.result is not None:
+                    evaluations.append(out.result.n_evaluations)
                 extra = out.result.extra if out.result is not None else {}
                 repaired += int(extra.get("repaired_packs", 0) > 0)
                 search_only += int(out.feasible and extra.get("repaired_packs", 0) == 0)
@@ -98,6 +101,8 @@ def _figures(seeds: int, rrt_seeds: int) -> list[dict[str, Any]]:
                          "feasible_without_repair": search_only / n,
                          "raw_ratio_median": float(np.median(raw)) if raw else float("nan"),
                          "post_ratio_median": float(np.median(post)) if post else float("nan"),
+                         "evaluations_median": float(np.median(evaluations)) if evaluations
+                         else float("nan"),
                          "plan_ms_median": float(np.median(wall) * 1e3),
                          "postprocess_ms_median": float(np.median(post_ms))})
     return rows
@@ -109,11 +114,13 @@ def test_feasibility_and_quality_figures(benchmark: Any) -> None:
     rows = benchmark.pedantic(_figures, args=(seeds, rrt_seeds), rounds=1, iterations=1)
     benchmark.extra_info["rows"] = rows
     lines = ["| map | planner | runs | feasible | feasible w/o repair | raw/opt (median) | "
-             "post/opt (median) | plan ms (median) | post ms (median) |", "|" + "---|" * 9]
+             "post/opt (median) | evaluations (median) | plan ms (median) | post ms (median) |",
+             "|" + "---|" * 10]
     for r in rows:
         lines.append(f"| {r['map']} | {r['planner']} | {r['runs']} | {r['feasible']:.0%} | "
                      f"{r['feasible_without_repair']:.0%} | {r['raw_ratio_median']:.3f} | "
-                     f"{r['post_ratio_median']:.3f} | {r['plan_ms_median']:.1f} | "
+                     f"{r['post_ratio_median']:.3f} | {r['evaluations_median']:.0f} | "
+                     f"{r['plan_ms_median']:.1f} | "
                      f"{r['postprocess_ms_median']:.1f} |")
     if benchmark.disabled:
         return  # `make test`: the body ran once; keep the last real figures
