@@ -7,7 +7,7 @@
   temporary, plus twenty small calls that cost more than their arithmetic.
 - :func:`segments_free`: the exact collision rule (:mod:`planharness.maps.collision`). The
   repairs, the archive, pruning and polishing call it hundreds of times per plan on one to a few
-  dozen segments, where numpy's fixed cost (about 100 µs a call) is everything.
+  dozen segments, where numpy's fixed cost (about 150 µs a call) is everything.
 
 numba is optional (``pip install "planharness[fast]"``; ``make`` installs it). Without it, or
 with ``PLANHARNESS_NUMBA=0`` in the environment, both functions return ``None`` and the callers

@@ -107,7 +107,7 @@ def segments_free_uv(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
 def segments_free_numpy(pad: BoolArray, a: FloatArray, b: FloatArray) -> BoolArray:
     """:func:`segments_free_uv` in numpy over the whole batch: the reference.
 
-    Vectorised over the batch's crossings; its fixed cost (about 100 µs) dominates calls on a
+    Vectorised over the batch's crossings; its fixed cost (about 150 µs) dominates calls on a
     few segments, which is what the numba kernel is for.
     """
     a = snap_to_lines(np.asarray(a, dtype=float).reshape(-1, 2))
@@ -216,7 +216,7 @@ class ScalarRule:
     """The exact rule for one segment or point at a time, in world coordinates.
 
     For per-motion callbacks: OMPL asks about one motion per call, where the batched numpy
-    rule's fixed cost (about 100 µs) would dominate. It runs the scalar functions of
+    rule's fixed cost (about 150 µs) would dominate. It runs the scalar functions of
     :mod:`planharness.kernels` (compiled by numba when installed, plain Python otherwise), the
     ones the batched kernel loops over; a hypothesis test checks it against :func:`segments_free`.
     """
