@@ -33,10 +33,8 @@ def dense() -> PlanningQuery:
     return benchmark_query("paper/static-dense")
 
 
-@pytest.mark.parametrize("repair", ["corner-detour", "none"])
-@pytest.mark.parametrize("pid", METAHEURISTICS)
-def test_search_time_n50_t100_20x20(benchmark: Any, dense: PlanningQuery, pid: str, repair: str) -> None:
-    """One search (no post-processing) on the dense paper map, N = 50, T = 100."""
+def _time_search(benchmark: Any, dense: PlanningQuery, pid: str, repair: str) -> None:
+    """30 searches (no post-processing) on the dense paper map, N = 50, T = 100, one seed each."""
     cls = REGISTRY.planner(pid)
     cfg = cls.Config(n_pop=50, repair=repair)
     seeds = iter(range(10**6))
@@ -46,19 +44,20 @@ def test_search_time_n50_t100_20x20(benchmark: Any, dense: PlanningQuery, pid: s
                                 numba=kernels.compiled())
 
 
+@pytest.mark.parametrize("repair", ["corner-detour", "none"])
+@pytest.mark.parametrize("pid", METAHEURISTICS)
+def test_search_time_n50_t100_20x20(benchmark: Any, dense: PlanningQuery, pid: str, repair: str) -> None:
+    """One search (no post-processing) on the dense paper map, N = 50, T = 100."""
+    _time_search(benchmark, dense, pid, repair)
+
+
 def test_search_time_idbo_numpy_reference(benchmark: Any, dense: PlanningQuery) -> None:
-    """The IDBO search above with the numpy piece count (what runs without the `fast` extra)."""
-    cls = REGISTRY.planner("idbo")
-    cfg = cls.Config(n_pop=50, repair="none")
-    seeds = iter(range(10**6))
+    """The IDBO search above on the numpy references (what runs without the `fast` extra)."""
     previous = kernels.select(False)
     try:
-        result = benchmark.pedantic(
-            lambda: cls(cfg).plan(dense, PAPER, np.random.default_rng(next(seeds))),
-            rounds=30, warmup_rounds=2)
+        _time_search(benchmark, dense, "idbo", "none")
     finally:
         kernels.select(previous)
-    benchmark.extra_info.update(evaluations=result.n_evaluations, numba=False)
 
 
 def test_postprocess_time_prune_polish(benchmark: Any, dense: PlanningQuery) -> None:

@@ -57,3 +57,16 @@ def test_cli_output_is_clean_json_and_stderr_is_silent() -> None:
     assert proc.returncode == 0
     assert proc.stderr == ""  # no OMPL log lines, no nanobind leak warnings
     assert json.loads(proc.stdout)["feasible"]
+
+
+def test_a_child_that_dies_is_an_error_outcome_with_its_exit_code(
+        query: PlanningQuery, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    from planharness_ompl import worker
+
+    # Fault injection: the forked child exits before it sends anything.
+    monkeypatch.setattr(worker, "_child", lambda job, rule, conn: os._exit(3))
+    job = worker.OmplJob(query.grid, query.start, query.goal, "RRTstar", {}, 0, 0.1, None)
+    outcome = worker.run_in_child(job)
+    assert not outcome.ok and outcome.error == "OMPL child died (exit code 3)"

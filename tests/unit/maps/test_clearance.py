@@ -18,12 +18,17 @@ def brute_clearance(occ: np.ndarray, uv: np.ndarray) -> np.ndarray:
     return np.hypot(gap[..., 0], gap[..., 1]).min(axis=1)
 
 
+def random_grid(h: int, w: int, seed: int) -> tuple[np.random.Generator, np.ndarray, OccupancyGrid]:
+    """A random ``h × w`` grid (density itself random) with cells of 0.25 m off the origin."""
+    rng = np.random.default_rng(seed)
+    occ = rng.random((h, w)) < rng.uniform(0, 0.5)
+    return rng, occ, OccupancyGrid(occ, resolution=0.25, origin=np.array([3.0, -1.0]))
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.integers(1, 12), st.integers(1, 12), st.integers(0, 2**31 - 1))
 def test_clearance_is_exact(h: int, w: int, seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    occ = rng.random((h, w)) < rng.uniform(0, 0.5)
-    g = OccupancyGrid(occ, resolution=0.25, origin=np.array([3.0, -1.0]))
+    rng, occ, g = random_grid(h, w, seed)
     uv = rng.uniform(0, 1, size=(50, 2)) * [w, h]
     got = clearance(g, g.to_world(uv))
     np.testing.assert_allclose(got, brute_clearance(occ, uv) * 0.25, atol=1e-12)
@@ -71,9 +76,7 @@ def test_clearance_lookup_is_within_half_a_lattice_step(h: int, w: int, seed: in
     # obstacle corner, always a lattice point) is a lattice corner.
     from planharness.maps.clearance import clearance_lookup, clearance_lookup_xy
 
-    rng = np.random.default_rng(seed)
-    occ = rng.random((h, w)) < rng.uniform(0, 0.5)
-    g = OccupancyGrid(occ, resolution=0.25, origin=np.array([3.0, -1.0]))
+    rng, _, g = random_grid(h, w, seed)
     uv = rng.uniform(-0.5, 1.5, size=(200, 2)) * [w, h]  # a third of them off the map
     points = g.to_world(uv)
     got = clearance_lookup(g, points)

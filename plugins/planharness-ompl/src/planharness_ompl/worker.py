@@ -166,22 +166,23 @@ def run_in_child(job: OmplJob) -> OmplOutcome:
     sender.close()
     limit = (job.max_time_s or 0.0) + GRACE_S if job.max_time_s else None
     killed = False
+    outcome: OmplOutcome | None = None  # None: the child died before it sent anything
     try:
         if receiver.poll(limit):
-            outcome: OmplOutcome = receiver.recv()
+            outcome = receiver.recv()
         else:
             os.kill(pid, signal.SIGKILL)
             killed = True
             outcome = OmplOutcome(ok=False, error=f"OMPL child ran past its budget by {GRACE_S} s")
     except EOFError:
-        outcome = OmplOutcome(ok=False, error="OMPL child died")
+        pass
     finally:
         exitcode = _reap(pid, killed)
         receiver.close()
+    if outcome is None:
+        return OmplOutcome(ok=False, error=f"OMPL child died (exit code {exitcode})")
     if not outcome.ok and exitcode not in (0, None) and not outcome.error:
         outcome.error = f"OMPL child exited with code {exitcode}"
-    if outcome.error == "OMPL child died":
-        outcome.error = f"OMPL child died (exit code {exitcode})"
     return outcome
 
 
