@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -170,6 +171,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Terminated:
         print("harness: terminated", file=sys.stderr)
         return 143
+    except BrokenPipeError:
+        # The reader went away (`harness schema | head`): not an error of ours, and no traceback.
+        # Point stdout at /dev/null so the interpreter's final flush cannot raise again, and exit
+        # as a shell does for SIGPIPE (128 + 13).
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
 
 
 # -- list -----------------------------------------------------------------------------------------

@@ -166,3 +166,16 @@ def test_readings_lists_core_readings() -> None:
     assert proc.returncode == 0
     names = {r["name"] for r in json.loads(proc.stdout)}
     assert "planning.prune.prune_redundant_nodes" in names
+
+
+@pytest.mark.parametrize("args", [["schema"], ["readings"], ["list", "--json"]])
+def test_a_reader_that_goes_away_is_no_traceback(args: list[str]) -> None:
+    # `harness schema | head -1`: the pipe closes before the output is written.
+    proc = subprocess.Popen([HARNESS, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()
+    err = proc.stderr.read()
+    code = proc.wait(timeout=120)
+    assert "Traceback" not in err, err
+    assert code in (0, 1, 141), (code, err)
