@@ -6,6 +6,7 @@ follow one planner from the box plots to the trajectories.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -66,9 +67,14 @@ def metric_figure(df: pd.DataFrame, metric: str, *, label: str = "",
         d = data[data["scenario"].eq(scenario)]
         present = [p for p in order if p in set(d["planner"])]
         if present:
-            sns.boxplot(data=d, x="planner", y="value", hue="planner", order=present,
-                        hue_order=present, palette=colors, ax=ax, fliersize=0, width=0.6,
-                        legend=False, log_scale=log)
+            with warnings.catch_warnings():
+                # seaborn 0.13.2 passes matplotlib's deprecated `vert` itself (one warning per
+                # panel, hundreds per report); nothing in this call can change that.
+                warnings.filterwarnings("ignore", message="vert: bool was deprecated",
+                                        category=matplotlib.MatplotlibDeprecationWarning)
+                sns.boxplot(data=d, x="planner", y="value", hue="planner", order=present,
+                            hue_order=present, palette=colors, ax=ax, fliersize=0, width=0.6,
+                            legend=False, log_scale=log)
             # seaborn jitters with numpy's global generator: seed it for this call only, so
             # the same results draw the same figure (and the caller's state is left alone).
             state = np.random.get_state()  # noqa: NPY002 - seaborn reads the legacy global
