@@ -44,8 +44,8 @@ from planharness.analysis.stats import (
 )
 
 #: A metric that repeats another's result (a ratio of the same length to a constant).
-DUPLICATES = {"length_ratio": "length", "raw_length_ratio": "raw_length",
-              "own_length_ratio": "own_length"}
+DUPLICATES = {"length_ratio": "length", "length_ratio_8c": "length",
+              "raw_length_ratio": "raw_length", "own_length_ratio": "own_length"}
 
 
 def family_metrics(primary: Sequence[str]) -> list[str]:

@@ -22,7 +22,9 @@ class PlannerSpecs:
     exact : bool
         Returns the true optimum of its cost model (A*, the visibility-graph reference).
     stochastic : bool
-        Uses its random generator; a deterministic planner gives the same path for any seed.
+        Uses its random generator; a deterministic planner (``stochastic=False``) gives the
+        same path for any seed, so a suite runs it once per problem whatever its repetitions
+        (docs/suites.md, "Deterministic planners").
     handles_dynamic : bool
         Local planners: uses moving obstacles' velocities.
     """
@@ -33,3 +35,8 @@ class PlannerSpecs:
     exact: bool = False
     stochastic: bool = True
     handles_dynamic: bool = False
+
+    @property
+    def deterministic(self) -> bool:
+        """The same result for every seed (``not stochastic``): one run per problem is enough."""
+        return not self.stochastic

@@ -28,6 +28,7 @@ from planharness.suites.runspec import (
     planner_description,
     scenario_description,
 )
+from planharness.suites.schema import Problem
 
 SCHEMA_VERSION = 2  # 2: runs.path_source (who made the raw path)
 DB_NAME = "results.sqlite"
@@ -72,6 +73,11 @@ CREATE TABLE IF NOT EXISTS steps (
 #: before them gets them (empty) when opened, so old results stay readable.
 ADDED_RUN_COLUMNS = (("status_class", "TEXT DEFAULT ''"), ("extra", "TEXT DEFAULT '{}'"),
                      ("provenance", "TEXT DEFAULT '{}'"))
+
+#: Columns added to ``scenarios`` later (a problem-set scenario's origin and its published
+#: 8-connected optimum); NULL for other scenarios and in older databases.
+ADDED_SCENARIO_COLUMNS = (("optimum_8c", "REAL"), ("problem_set", "TEXT"),
+                          ("bucket", "INTEGER"), ("problem", "INTEGER"))
 
 STEP_COLUMNS = ("t", "x", "y", "theta", "v", "w", "clearance_static", "clearance_moving",
                 "plan_s")
@@ -155,6 +161,10 @@ class ResultStore:
                 for name, decl in ADDED_RUN_COLUMNS:
                     if name not in have:
                         self.conn.execute(f"ALTER TABLE runs ADD COLUMN {name} {decl}")
+                have = {r[1] for r in self.conn.execute("PRAGMA table_info(scenarios)")}
+                for name, decl in ADDED_SCENARIO_COLUMNS:
+                    if name not in have:
+                        self.conn.execute(f"ALTER TABLE scenarios ADD COLUMN {name} {decl}")
         except sqlite3.DatabaseError as exc:
             raise UserError(f"{self.path}: not a planharness results database ({exc})") from None
 
@@ -200,17 +210,24 @@ class ResultStore:
             self.conn.executemany("INSERT INTO planned VALUES (?, ?)",
                                   ((r.run_key, n) for n, r in enumerate(runs)))
 
-    def put_scenario(self, scenario: Scenario, optimum: float | None) -> None:
+    def put_scenario(self, scenario: Scenario, optimum: float | None,
+                     problem: Problem | None = None) -> None:
+        """Store a scenario with its exact optimum and, for a problem-set scenario, where it
+        came from and its published 8-connected optimum."""
         g = scenario.grid
+        origin = ((problem.optimum_8c, problem.problem_set, problem.bucket, problem.index)
+                  if problem is not None else (None, None, None, None))
         with self.conn:
             self.conn.execute(
-                "INSERT OR REPLACE INTO scenarios VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                "?, ?)",
+                "INSERT OR REPLACE INTO scenarios (scenario, map_name, height, width, "
+                "resolution, origin_x, origin_y, occ, start_x, start_y, goal_x, goal_y, "
+                "robot_radius, optimum, definition, optimum_8c, problem_set, bucket, problem) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (scenario.id, g.name, g.height, g.width, g.resolution, float(g.origin[0]),
                  float(g.origin[1]), _blob(g.occ), float(scenario.start[0]),
                  float(scenario.start[1]), float(scenario.goal[0]), float(scenario.goal[1]),
                  scenario.robot.radius, _real(optimum),
-                 json.dumps(scenario_description(scenario))))
+                 json.dumps(scenario_description(scenario)), *origin))
 
     def put_columns(self, columns: Iterable[tuple[str, str, str, str]]) -> None:
         with self.conn:

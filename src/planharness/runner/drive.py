@@ -128,7 +128,7 @@ def _run(suite: SuiteSpec, registry: PluginRegistry, store: ResultStore, out_dir
               for sid, s in suite.scenarios.items()}
     runs = expand(suite, {k: v for k, v in optima.items() if v is not None})
     for sid, scenario in suite.scenarios.items():
-        store.put_scenario(scenario, optima[sid])
+        store.put_scenario(scenario, optima[sid], suite.problems.get(sid))
     store.set_plan(runs)
     columns = [(c.name, c.unit, c.better, c.description) for c in COLUMNS.values()]
     columns += [(e.id, e.item.unit, e.item.better, e.item.description)
@@ -181,7 +181,9 @@ def _put_meta(store: ResultStore, suite: SuiteSpec) -> None:
     with store.conn:
         for key, value in (("suite", suite.name), ("description", suite.description),
                            ("report", json.dumps(report)), ("seed", str(suite.seed)),
-                           ("repetitions", str(suite.repetitions))):
+                           ("repetitions", str(suite.repetitions)),
+                           ("deterministic", json.dumps(sorted(
+                               p.id for p in suite.planners.values() if p.deterministic)))):
             store.conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, value))
 
 

@@ -10,6 +10,13 @@ from planharness.suites.runspec import RunSpec, run_key
 from planharness.suites.schema import PlannerRef, SuiteSpec
 
 
+def repetitions(suite: SuiteSpec, kind: str, ref: PlannerRef) -> int:
+    """How many repetitions a unit runs: one for a deterministic planner alone (its specs say
+    every seed gives the same result), else the suite's. Pipelines always run every
+    repetition: each draws its own environment (the moving discs' jitter)."""
+    return 1 if kind == "plan" and ref.deterministic else suite.repetitions
+
+
 def expand(suite: SuiteSpec, optima: dict[str, float] | None = None) -> list[RunSpec]:
     """Every run of ``suite``; ``optima`` maps scenario ids to the exact optimum (for ratios)."""
     optima = optima or {}
@@ -20,15 +27,17 @@ def expand(suite: SuiteSpec, optima: dict[str, float] | None = None) -> list[Run
                  if ref.kind == "global" and sid in ref.scenarios]
         units += [("pipeline", p.id, p.global_planner, p.local_planner)
                   for p in suite.pipelines.values() if sid in p.scenarios]
+        problem = suite.problems.get(sid)
+        optimum_8c = problem.optimum_8c if problem is not None else None
         for kind, name, g, loc in units:
-            for rep in range(suite.repetitions):
+            for rep in range(repetitions(suite, kind, g)):
                 key = run_key(suite.name, suite.seed, kind, scenario, name, g, loc, rep)
                 runs.append(RunSpec(run_key=key, suite=suite.name, seed=suite.seed,
                                     kind=kind,  # type: ignore[arg-type]
                                     scenario=scenario, planner=name, global_planner=g,
                                     local_planner=loc, repetition=rep,
                                     timeout_s=suite.timeout_s, metrics=suite.metrics,
-                                    optimum=optima.get(sid)))
+                                    optimum=optima.get(sid), optimum_8c=optimum_8c))
     return runs
 
 

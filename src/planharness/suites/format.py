@@ -75,6 +75,20 @@ class ScenarioEntry(Strict):
     goal: Pair | None = None
     overrides: Annotated[dict[str, Any], Field(description="a table of [scenario] keys")] = {}  # noqa: RUF012
     description: Text | None = None
+    # A problem set: every selected problem of a MovingAI .scen file is a scenario.
+    scen: Annotated[str | None, Field(min_length=1, max_length=4096,
+                                      description="a .scen file (relative to the suite) or a "
+                                                  "built-in MovingAI map name")] = None
+    buckets: Annotated[list[Annotated[int, Field(ge=0)]] | None,
+                       Field(min_length=1, max_length=10_000,
+                             description="a list of bucket numbers (integers >= 0)")] = None
+    sample: Annotated[int | None, Field(ge=1, le=100_000,
+                                        description="an integer >= 1: problems drawn per "
+                                                    "bucket")] = None
+    problems: Annotated[list[Annotated[int, Field(ge=0)]] | None,
+                        Field(min_length=1, max_length=100_000,
+                              description="a list of problem indices (integers >= 0, the "
+                                          "file's order)")] = None
 
 
 class BudgetTable(Strict):
@@ -146,6 +160,7 @@ class ReportTable(Strict):
     primary: Ids | None = None
     pipeline_primary: Ids | None = None
     common_random_numbers: Annotated[bool, Field(description="true or false")] = False
+    per_scenario: Annotated[bool, Field(description="true or false")] = True
     paper: Annotated[list[PaperEntry], Field(max_length=10_000,
                                              description="[[report.paper]] tables")] = []  # noqa: RUF012
     claim: Annotated[list[ClaimEntry], Field(max_length=10_000,

@@ -28,6 +28,7 @@ from planharness.suites.format import (
     ReportTable,
     SuiteFile,
 )
+from planharness.suites.problemsets import problem_scenarios
 from planharness.suites.schema import (
     DEFAULT_METRICS,
     DEFAULT_PIPELINE_METRICS,
@@ -37,6 +38,7 @@ from planharness.suites.schema import (
     PaperValue,
     PipelineRef,
     PlannerRef,
+    Problem,
     ReportSpec,
     SuiteSpec,
 )
@@ -103,7 +105,8 @@ def load_suite(path: str | Path, registry: PluginRegistry) -> SuiteSpec:
     metric_ids = registry.metrics.ids()
     metrics = (None if suite.metrics is None else
                _str_list(suite.metrics, where / "suite" / "metrics", metric_ids))
-    scenarios = _load_scenarios(doc, where, path.parent)
+    problem_sets, problems = _load_problem_sets(doc, where, path.parent, suite.seed)
+    scenarios = _load_scenarios(doc, where, path.parent, problem_sets)
     planners = _load_planners(doc, where, registry, scenarios, default_post)
     pipelines = _load_pipelines(doc, where, registry, scenarios, planners, default_post)
     if not any(p.kind == "global" and p.scenarios for p in planners.values()) and not pipelines:
@@ -119,13 +122,40 @@ def load_suite(path: str | Path, registry: PluginRegistry) -> SuiteSpec:
                      sha256=hashlib.sha256(raw).hexdigest(), seed=suite.seed,
                      repetitions=suite.repetitions, scenarios=scenarios, planners=planners,
                      pipelines=pipelines, report=report, description=suite.description,
-                     timeout_s=float(suite.timeout_s), metrics=metrics)
+                     timeout_s=float(suite.timeout_s), metrics=metrics, problems=problems)
 
 
-def _load_scenarios(doc: SuiteFile, where: _Where, base: Path) -> dict[str, Scenario]:
-    out: dict[str, Scenario] = {}
+def _load_problem_sets(doc: SuiteFile, where: _Where, base: Path, seed: int
+                       ) -> tuple[dict[int, list[Scenario]], dict[str, Problem]]:
+    """The scenarios of every ``scen`` entry (by entry number) and their problem-set origins."""
+    entries: dict[int, list[Scenario]] = {}
+    problems: dict[str, Problem] = {}
     for n, entry in enumerate(doc.scenario):
         w = where / "scenario" / n
+        if entry.scen is None:
+            for key in ("buckets", "sample", "problems"):
+                if getattr(entry, key) is not None:
+                    raise (w / key).fail("only with scen (a MovingAI .scen problem set)")
+            continue
+        made = problem_scenarios(entry, base, seed,
+                                 lambda key, message, w=w: (w / key).fail(message),
+                                 Path(where.file))
+        entries[n] = [s for s, _ in made]
+        problems.update((s.id, p) for s, p in made)
+    return entries, problems
+
+
+def _load_scenarios(doc: SuiteFile, where: _Where, base: Path,
+                    problem_sets: dict[int, list[Scenario]] | None = None
+                    ) -> dict[str, Scenario]:
+    out: dict[str, Scenario] = {}
+    problem_sets = problem_sets or {}
+    for n, entry in enumerate(doc.scenario):
+        w = where / "scenario" / n
+        if n in problem_sets:
+            for scenario in problem_sets[n]:
+                _add(out, scenario, w)
+            continue
         overrides = dict(entry.overrides)
         for key in ("id", "map"):
             if key in overrides:
@@ -157,15 +187,20 @@ def _load_scenarios(doc: SuiteFile, where: _Where, base: Path) -> dict[str, Scen
                 raise
             raise w.fail(message) from None
         sid = _str(sid, w / "id", ident=True)
-        if sid in out:
-            raise (w / "id").fail(f"scenario id {sid!r} is used twice")
-        try:
-            PlanningQuery(scenario.grid, scenario.start, scenario.goal,
-                          scenario.robot.radius).validate()
-        except UserError as exc:
-            raise w.fail(str(exc)) from None
-        out[sid] = dataclasses.replace(scenario, id=sid)
+        _add(out, dataclasses.replace(scenario, id=sid), w)
     return out
+
+
+def _add(out: dict[str, Scenario], scenario: Scenario, w: _Where) -> None:
+    """Add a scenario once its id is new and its start and goal are free and connected."""
+    if scenario.id in out:
+        raise (w / "id").fail(f"scenario id {scenario.id!r} is used twice")
+    try:
+        PlanningQuery(scenario.grid, scenario.start, scenario.goal,
+                      scenario.robot.radius).validate()
+    except UserError as exc:
+        raise w.fail(str(exc)) from None
+    out[scenario.id] = scenario
 
 
 def _planner_ref(entry: PlannerEntry, w: _Where, registry: PluginRegistry,
@@ -198,7 +233,8 @@ def _planner_ref(entry: PlannerEntry, w: _Where, registry: PluginRegistry,
     post = tuple(entry.postprocess) if entry.postprocess is not None else default_post
     scen = (_str_list(entry.scenarios, w / "scenarios", scenario_ids)
             if entry.scenarios is not None else tuple(scenario_ids))
-    return PlannerRef(pid, plugin, "global", params, config, budget, post, scen)
+    return PlannerRef(pid, plugin, "global", params, config, budget, post, scen,
+                      deterministic=not getattr(cls.specs, "stochastic", True))
 
 
 def _budget(table: BudgetTable, where: _Where) -> Budget:
@@ -311,4 +347,5 @@ def _load_report(table: ReportTable, w: _Where, scenarios: dict[str, Scenario],
                       metrics=metrics, pipeline_metrics=pmetrics, optimum=table.optimum,
                       paper=tuple(paper), claims=tuple(claims), primary=primary,
                       pipeline_primary=pprimary,
-                      common_random_numbers=table.common_random_numbers)
+                      common_random_numbers=table.common_random_numbers,
+                      per_scenario=table.per_scenario)

@@ -35,6 +35,8 @@ class RunSpec:
     timeout_s: float
     metrics: tuple[str, ...] | None = None
     optimum: float | None = None
+    #: The published 8-connected optimum of a problem-set scenario (``None`` otherwise).
+    optimum_8c: float | None = None
 
 
 #: Failure classes that are the planner's own fault: stored, and kept on resume.

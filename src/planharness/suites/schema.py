@@ -34,6 +34,9 @@ class PlannerRef:
     budget: Budget = field(default_factory=Budget)
     postprocess: tuple[str, ...] = ("prune",)
     scenarios: tuple[str, ...] = ()
+    #: The plugin's specs say it gives the same result for any seed: a plan run of it happens
+    #: once per scenario, whatever the suite's repetitions (not hashed into run keys).
+    deterministic: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,6 +47,20 @@ class PipelineRef:
     global_planner: PlannerRef
     local_planner: PlannerRef
     scenarios: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """Where a scenario taken from a problem set (a MovingAI ``.scen`` file) came from.
+
+    ``optimum_8c`` is the file's published optimal length: 8-connected moves, no corner
+    cutting (MovingAI's rules), which the any-angle optimum never exceeds.
+    """
+
+    problem_set: str
+    bucket: int
+    index: int
+    optimum_8c: float
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,6 +117,9 @@ class ReportSpec:
     #: True only when global planners share their random streams per repetition (a shared
     #: initial population): then plan runs are paired by repetition, as pipelines always are.
     common_random_numbers: bool = False
+    #: False: the report leaves out the per-scenario figures and detail (a problem set of
+    #: hundreds of scenarios is summarised per map and per bucket instead).
+    per_scenario: bool = True
 
 
 @dataclass(frozen=True, slots=True)
@@ -118,3 +138,5 @@ class SuiteSpec:
     description: str = ""
     timeout_s: float = 600.0
     metrics: tuple[str, ...] | None = None
+    #: Scenario id -> its problem-set origin, for the scenarios a ``scen`` entry made.
+    problems: dict[str, Problem] = field(default_factory=dict)
