@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -125,6 +126,13 @@ def load_suite(path: str | Path, registry: PluginRegistry) -> SuiteSpec:
                      timeout_s=float(suite.timeout_s), metrics=metrics, problems=problems)
 
 
+def _failer(w: _Where) -> Callable[[str, str], UserError]:
+    """The one-line error of a key inside entry ``w``."""
+    def fail(key: str, message: str) -> UserError:
+        return (w / key).fail(message)
+    return fail
+
+
 def _load_problem_sets(doc: SuiteFile, where: _Where, base: Path, seed: int
                        ) -> tuple[dict[int, list[Scenario]], dict[str, Problem]]:
     """The scenarios of every ``scen`` entry (by entry number) and their problem-set origins."""
@@ -137,9 +145,7 @@ def _load_problem_sets(doc: SuiteFile, where: _Where, base: Path, seed: int
                 if getattr(entry, key) is not None:
                     raise (w / key).fail("only with scen (a MovingAI .scen problem set)")
             continue
-        made = problem_scenarios(entry, base, seed,
-                                 lambda key, message, w=w: (w / key).fail(message),
-                                 Path(where.file))
+        made = problem_scenarios(entry, base, seed, _failer(w), Path(where.file))
         entries[n] = [s for s, _ in made]
         problems.update((s.id, p) for s, p in made)
     return entries, problems
