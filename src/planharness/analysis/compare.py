@@ -24,7 +24,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -45,7 +45,8 @@ from planharness.analysis.stats import (
 
 #: A metric that repeats another's result (a ratio of the same length to a constant).
 DUPLICATES = {"length_ratio": "length", "length_ratio_8c": "length",
-              "raw_length_ratio": "raw_length", "own_length_ratio": "own_length"}
+              "raw_length_ratio": "raw_length", "raw_length_ratio_8c": "raw_length",
+              "own_length_ratio": "own_length"}
 
 
 def family_metrics(primary: Sequence[str]) -> list[str]:
@@ -90,11 +91,23 @@ def _sides(planner: pd.Series, reference: pd.Series, paired: bool
     return planner.dropna().to_numpy(dtype=float), reference.dropna().to_numpy(dtype=float)
 
 
+def _broadcast(side: pd.Series, other: pd.Series) -> pd.Series:
+    """A deterministic planner's one run, paired with every repetition of the other side: its
+    result is the same for every seed, so the pairs compare each seed with that constant (a
+    one-sample test), while the planner still counts as one run (``n_planner`` or
+    ``n_reference`` is 1)."""
+    return pd.Series(side.iloc[0], index=other.index) if len(side) == 1 else side
+
+
 def compare_section(df: pd.DataFrame, reference: str, *, kind: str, metrics: Sequence[str],
                     primary: Sequence[str], better: Mapping[str, str], alpha: float = 0.05,
-                    paired: bool) -> pd.DataFrame:
+                    paired: bool, once: Collection[str] = ()) -> pd.DataFrame:
     """Every planner of ``kind`` against ``reference``, per scenario and metric, with Holm over
-    the whole section's tests. One row per (scenario, planner, metric)."""
+    the whole section's tests. One row per (scenario, planner, metric).
+
+    ``once`` names deterministic planners, run once per scenario whatever the repetitions
+    (docs/suites.md): when paired, their one run is paired with each repetition of the other
+    side (:func:`_broadcast`)."""
     sub = df[df["kind"].eq(kind)]
     tested = set(family_metrics([m for m in primary if m in metrics]))
     values = {m: metric_values(sub, m) for m in metrics if m in sub}
@@ -111,9 +124,19 @@ def compare_section(df: pd.DataFrame, reference: str, *, kind: str, metrics: Seq
                 mine = pd.Series(v.loc[pg.index].to_numpy(), index=pg["repetition"].to_numpy())
                 ref = pd.Series(v.loc[g.index[is_ref]].to_numpy(),
                                 index=g.loc[is_ref, "repetition"].to_numpy())
-                rows.append(_row(kind, str(scenario), str(planner), reference, metric,
-                                 *_sides(mine, ref, paired), paired=paired,
-                                 tested=metric in tested, better=better.get(metric, "lower")))
+                single = (len(mine.dropna()), len(ref.dropna()))
+                if paired and reference in once:
+                    ref = _broadcast(ref, mine)
+                if paired and planner in once:
+                    mine = _broadcast(mine, ref)
+                row = _row(kind, str(scenario), str(planner), reference, metric,
+                           *_sides(mine, ref, paired), paired=paired,
+                           tested=metric in tested, better=better.get(metric, "lower"))
+                if paired and reference in once:
+                    row["n_reference"] = min(single[1], row["n_reference"])
+                if paired and planner in once:
+                    row["n_planner"] = min(single[0], row["n_planner"])
+                rows.append(row)
     return holm_family(pd.DataFrame(rows), alpha)
 
 

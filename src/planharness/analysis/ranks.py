@@ -11,6 +11,7 @@ reviewed implementation, and the one that draws the critical-difference diagram)
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 
 import numpy as np
 import pandas as pd
@@ -20,10 +21,13 @@ from scipy import stats
 from planharness.analysis.stats import centre_of, metric_values
 
 
-def block_table(df: pd.DataFrame, metric: str, *, kind: str, paired: bool) -> pd.DataFrame:
+def block_table(df: pd.DataFrame, metric: str, *, kind: str, paired: bool,
+                once: Collection[str] = ()) -> pd.DataFrame:
     """Blocks x planners of ``metric``: scenarios as blocks (per-scenario centre) when there
     are several, else repetitions when paired, else empty. Blocks missing a planner are
-    dropped (the number kept is the table's length)."""
+    dropped (the number kept is the table's length). With repetitions as blocks, the one run
+    of a deterministic planner (``once``) stands in every repetition: it is the same for any
+    seed."""
     sub = df[df["kind"].eq(kind)].assign(_v=lambda d: metric_values(d, metric))
     if sub.empty:
         return pd.DataFrame()
@@ -33,6 +37,9 @@ def block_table(df: pd.DataFrame, metric: str, *, kind: str, paired: bool) -> pd
     elif paired:
         table = sub.pivot_table(index="repetition", columns="planner", values="_v",
                                 aggfunc="first")
+        for planner in set(once) & set(table.columns):
+            table[planner] = table[planner].fillna(table[planner].dropna().iloc[0]
+                                                   if table[planner].notna().any() else np.nan)
     else:
         return pd.DataFrame()
     return table.dropna()

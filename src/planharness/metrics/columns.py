@@ -39,6 +39,8 @@ _PLAN = (
     Column("raw_length_ratio", "ratio", "lower", "raw length / the exact any-angle optimum"),
     Column("length_ratio_8c", "ratio", "lower",
            "length / the published 8-connected optimum (problem-set scenarios)"),
+    Column("raw_length_ratio_8c", "ratio", "lower",
+           "raw length / the published 8-connected optimum (problem-set scenarios)"),
     Column("evaluations", "count", "lower", "objective evaluations"),
     Column("iterations", "count", "lower", "planner iterations"),
     Column("planning_time_s", "s", "lower", "wall time of plan(), in the worker"),

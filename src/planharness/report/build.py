@@ -21,6 +21,7 @@ import pandas as pd
 from planharness.analysis.compare import compare_section, family_metrics, holm_family
 from planharness.analysis.intervals import bootstrap_ci, wilson
 from planharness.analysis.power import power_note
+from planharness.analysis.problemsets import group_summary, with_problems
 from planharness.analysis.ranks import block_table, friedman_blocks
 from planharness.analysis.spl import SPL_METRICS, add_spl
 from planharness.analysis.stats import RATE_METRICS, metric_values, summarise, valid_mask
@@ -35,6 +36,7 @@ from planharness.report.figures import (
     palette,
     paths_figure,
 )
+from planharness.report.problemsets import bucket_figure, shown_tables
 from planharness.results.store import DB_NAME, ResultStore, unblob
 from planharness.suites.schema import DEFAULT_PIPELINE_PRIMARY, DEFAULT_PRIMARY
 
@@ -62,6 +64,8 @@ class _Builder:
         self.meta = dict(store.conn.execute("SELECT key, value FROM meta").fetchall())
         self.spec: dict[str, Any] = json.loads(self.meta.get("report", "{}"))
         self.alpha = float(self.spec.get("alpha", 0.05))
+        #: Planners whose specs say they are deterministic: run once per scenario.
+        self.once: list[str] = json.loads(self.meta.get("deterministic", "[]"))
         scenarios = store.scenarios()
         self.df = add_spl(store.runs(), scenarios)
         self.conv = store.convergence()
@@ -151,6 +155,12 @@ class _Builder:
             f"otherwise). Tests: only each section's primary metrics, Holm over the whole "
             f"section, alpha = {self.alpha:g}; effect size Vargha-Delaney A12. Definitions: "
             f"docs/reports.md."))
+        ran = sorted(set(self.once) & set(df["planner"])) if len(df) else []
+        if ran:
+            self.doc.add(d.Paragraph(
+                f"Deterministic planners (their specs say every seed gives the same result) "
+                f"ran once per scenario, whatever the repetitions, and count as one run each: "
+                f"{', '.join(ran)}."))
 
     def compute(self) -> None:
         """Every section's comparisons (one Holm family per kind, all references in it)."""
@@ -162,7 +172,8 @@ class _Builder:
             references = [refs] if isinstance(refs, str) else list(refs)
             frames = [compare_section(df, r, kind=kind, metrics=self.metrics(kind),
                                       primary=self.primary(kind), better=self.better,
-                                      alpha=self.alpha, paired=self.paired(kind))
+                                      alpha=self.alpha, paired=self.paired(kind),
+                                      once=self.once)
                       for r in references if r in set(df["planner"])]
             frames = [f for f in frames if len(f)]
             if frames:
@@ -216,7 +227,7 @@ class _Builder:
             rows.append(row)
             shown.append(show)
         overview = pd.DataFrame(rows)
-        table = block_table(df, "spl", kind=kind, paired=self.paired(kind))
+        table = block_table(df, "spl", kind=kind, paired=self.paired(kind), once=self.once)
         ranks, info, posthoc = friedman_blocks(table, better="higher")
         blocks = "scenarios" if df["scenario"].nunique() >= 2 else "repetitions"
         if len(ranks):
@@ -353,9 +364,41 @@ class _Builder:
                              "counts every run; Holm over all claim tests. Success-conditioned "
                              "metrics compare only the seeds on which both succeeded (n)."))
 
+    def problem_sets(self) -> None:
+        """Per-map and per-bucket tables and the ratio-by-bucket figure of the plan runs on
+        problem-set (``.scen``) scenarios."""
+        df = with_problems(self.df, self.scenarios)
+        if df.empty:
+            return
+        self.doc.add(d.Heading("Problem sets"))
+        self.doc.add(d.Paragraph(
+            f"{df['scenario'].nunique()} problems from {df['problem_set'].nunique()} MovingAI "
+            f"maps. Every figure counts every run: a run without a feasible path is a miss in "
+            f"the rate and infinitely long in the median ratios, so a planner is never "
+            f"summarised by the problems it solved alone. The published optimum is "
+            f"8-connected (MovingAI's rules); the exact any-angle optimum is never longer "
+            f"(docs/reports.md, \"Problem sets\")."))
+        for by, title in (("problem_set", "Per map"), ("bucket", "Per bucket (difficulty)")):
+            frame = group_summary(df, by)
+            name = "map" if by == "problem_set" else "bucket"
+            self.tables[f"problemset_by_{name}"] = frame
+            self.doc.add(d.Heading(title, 3))
+            for table, caption in shown_tables(frame, by):
+                self.doc.add(d.Table(table, caption))
+            if by == "bucket" and frame["bucket"].nunique() >= 2:
+                self.figure(bucket_figure(frame, self.colors), "problemset_by_bucket",
+                            "Against the bucket (the published optimal length // 4, so "
+                            "longer problems to the right): the feasibility rate with its "
+                            "Wilson band (top) and the median length / exact optimum over "
+                            "every run (bottom; a line breaks where a planner fails in half "
+                            "its runs or more).")
+
     def kind_section(self, kind: str) -> None:
         df = self.df[self.df["kind"] == kind]
         if df.empty:
+            return
+        if not self.spec.get("per_scenario", True):
+            self._pooled_section(kind, df)
             return
         metrics = self.metrics(kind)
         self.doc.add(d.Heading(KIND_TITLES[kind]))
@@ -408,6 +451,19 @@ class _Builder:
                     + (f" Warning: {note}." if note else ""))))
             self._paths(df[df["scenario"] == scenario], scenario, kind, blocks)
             self.doc.add(d.Details(f"{scenario}", blocks))
+
+    def _pooled_section(self, kind: str, df: pd.DataFrame) -> None:
+        """``report.per_scenario = false``: the per-scenario summary as a table only, and the
+        pooled ECDF, without a figure or a detail block per scenario."""
+        self.doc.add(d.Heading(KIND_TITLES[kind]))
+        self.tables[f"{kind}_summary"] = summarise(df, self.metrics(kind))
+        if kind == "plan" and "length_ratio" in df and df["length_ratio"].notna().any():
+            self.figure(ecdf_figure(df, colors=self.colors), "ecdf_length_ratio",
+                        "ECDF of path length / exact any-angle optimum (post-processed).")
+        self.doc.add(d.Paragraph(
+            f"The suite sets report.per_scenario = false: no figure or detail per scenario "
+            f"({df['scenario'].nunique()} scenarios); every scenario's figures are in "
+            f"tables/{kind}_summary.csv."))
 
     def _summary_table(self, s: pd.DataFrame, metrics: list[str]) -> pd.DataFrame:
         rows = []
@@ -543,6 +599,7 @@ def build_report(out_dir: str | Path) -> list[Path]:
             b.summary()
             b.significant()
             b.reproduction()
+            b.problem_sets()
             for kind in ("plan", "pipeline"):
                 b.kind_section(kind)
         b.failures()

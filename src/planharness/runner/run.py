@@ -293,6 +293,7 @@ def _plan(spec: RunSpec, scenario: Scenario, memo: tuple[dict[str, Any], bytes],
         record.values["raw_length_ratio"] = _num(outcome.raw_length / spec.optimum)
     if spec.optimum_8c and outcome.feasible:
         record.values["length_ratio_8c"] = _num(outcome.length / spec.optimum_8c)
+        record.values["raw_length_ratio_8c"] = _num(outcome.raw_length / spec.optimum_8c)
     if spec.optimum and outcome.own_feasible:
         record.values["own_length_ratio"] = _num(outcome.own_length / spec.optimum)
 

@@ -1,0 +1,100 @@
+"""The report's problem-set section: per-map and per-bucket tables and the ratio-by-bucket figure.
+
+The numbers come from :func:`planharness.analysis.problemsets.group_summary`; this module only
+lays them out (planners as columns, maps or buckets as rows) and draws the figure.
+docs/reports.md, "Problem sets", defines every cell.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from planharness.report.cells import fmt, fmt_ci, natural
+
+GROUPS = {"problem_set": "map", "bucket": "bucket"}
+
+
+def _ratio_cell(value: float, lo: float, hi: float) -> str:
+    if math.isinf(value):
+        return "∞"
+    return fmt_ci(value, lo, hi)
+
+
+def _wide(frame: pd.DataFrame, by: str, cell: Any) -> pd.DataFrame:
+    """Rows: maps or buckets; columns: planners; ``cell(row) -> str``."""
+    keys = natural([str(k) for k in frame[by].unique()]) if by != "bucket" else \
+        sorted(frame[by].unique())
+    planners = sorted(frame["planner"].unique())
+    cells = {(str(r[by]), r["planner"]): cell(r) for _, r in frame.iterrows()}
+    out = pd.DataFrame({GROUPS[by]: [str(k) for k in keys]})
+    problems = frame.groupby(by)["problems"].max()
+    out["problems"] = [int(problems.loc[k]) for k in keys]
+    for p in planners:
+        out[p] = [cells.get((str(k), p), "–") for k in keys]
+    return out
+
+
+def shown_tables(frame: pd.DataFrame, by: str) -> list[tuple[pd.DataFrame, str]]:
+    """The section's tables for one grouping (``problem_set`` or ``bucket``), with captions."""
+    what = GROUPS[by]
+    out = [(_wide(frame, by, lambda r: fmt_ci(r["feasible"], r["feasible_lo"],
+                                                r["feasible_hi"], percent=True)),
+            f"Feasible paths per {what}: the rate over every run and problem, with its Wilson "
+            f"95 % interval (a deterministic planner runs once per problem).")]
+    for name, title in (("ratio", "the exact any-angle optimum"),
+                        ("ratio_8c", "the published 8-connected optimum")):
+        if name not in frame or frame[name].isna().all():
+            continue
+        out.append((_wide(frame, by, lambda r, n=name: _ratio_cell(r[n], r[f"{n}_lo"],
+                                                                     r[f"{n}_hi"])),
+                    f"Length / {title} per {what}: the median over every run, a run without a "
+                    f"feasible path counting as infinitely long, with its bootstrap 95 % "
+                    f"interval; ∞: no feasible path in half the runs or more."))
+    out.append((_wide(frame, by, lambda r: (
+        f"{fmt(r['ratio_feasible'])} (n {int(r['ratio_feasible_n'])})"
+        if r["ratio_feasible_n"] else "– (n 0)")),
+        f"For reading only, not as the whole: length / exact optimum per {what}, the median "
+        f"over the feasible runs alone and how many there were (survivors are the easier "
+        f"problems)."))
+    out.append((_wide(frame, by, lambda r: fmt_ci(r["planning_time_s"], r["planning_time_s_lo"],
+                                                    r["planning_time_s_hi"])),
+                f"Planning time (s) per {what}: the median over every run (a failed search "
+                f"spends its time too), with its bootstrap 95 % interval."))
+    return out
+
+
+def bucket_figure(frame: pd.DataFrame, colors: Mapping[str, Any]) -> Figure:
+    """Feasibility rate (top) and median length / exact optimum over every run (bottom)
+    against the bucket, one line per planner, from the per-bucket summary ``frame``.
+
+    A bucket where a planner fails in half its runs or more has an infinite median: its line
+    breaks there (the top panel shows why).
+    """
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True,
+                                      constrained_layout=True)
+    for planner, g in frame.groupby("planner", sort=True):
+        g = g.sort_values("bucket")
+        color = colors.get(str(planner))
+        x = g["bucket"].to_numpy(float)
+        top.plot(x, 100 * g["feasible"], marker="o", ms=3, color=color, label=str(planner))
+        top.fill_between(x, 100 * g["feasible_lo"], 100 * g["feasible_hi"], color=color,
+                         alpha=0.12, lw=0)
+        y = g["ratio"].to_numpy(float)
+        y = np.where(np.isfinite(y), y, np.nan)
+        bottom.plot(x, y, marker="o", ms=3, color=color, label=str(planner))
+    top.set_ylabel("feasible runs (%)")
+    top.set_ylim(-3, 103)
+    top.legend(fontsize=7, ncol=3, loc="lower left")
+    bottom.set_ylabel("length / exact optimum\n(median over every run)")
+    bottom.set_xlabel("bucket (MovingAI: published 8-connected length // 4)")
+    bottom.axhline(1.0, color="0.5", lw=0.8, ls="--")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    return fig
