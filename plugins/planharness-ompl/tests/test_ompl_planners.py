@@ -70,3 +70,17 @@ def test_a_child_that_dies_is_an_error_outcome_with_its_exit_code(
     job = worker.OmplJob(query.grid, query.start, query.goal, "RRTstar", {}, 0, 0.1, None)
     outcome = worker.run_in_child(job)
     assert not outcome.ok and outcome.error == "OMPL child died (exit code 3)"
+
+
+def test_a_planner_without_an_iteration_counter_is_not_stored_as_no_iteration(
+        query: PlanningQuery) -> None:
+    """RRTConnect has no numIterations(): its solve counts as one iteration, so the harness
+    keeps its path instead of failing the run as ``no_iteration`` (found by suites/movingai)."""
+    from planharness.planning.solve import solve_global
+
+    cls = load_registry().planner("ompl")
+    planner = cls(cls.Config(planner="RRTConnect"))
+    out = solve_global(planner, query, Budget(max_time_s=0.5), np.random.default_rng(0),
+                       postprocess=(), planner_id="ompl")
+    assert out.status is PlanStatus.EXACT_SOLUTION and out.feasible
+    assert out.n_iterations == 1

@@ -122,7 +122,10 @@ def _solve(job: OmplJob, rule: ScalarRule) -> OmplOutcome:
     status = ss.solve(ob.PlannerTerminationCondition(stop))
     solve_s = time.perf_counter() - t0
     out = OmplOutcome(ok=True, status=str(status), exact=bool(ss.haveExactSolutionPath()),
-                      iterations=int(planner.numIterations()) if has_iterations else 0,
+                      # A planner without an iteration counter (RRTConnect, RRT, PRM) still
+                      # ran its search: one solve, not "no iteration" (which the harness
+                      # would store as a failure).
+                      iterations=int(planner.numIterations()) if has_iterations else 1,
                       motion_checks=counter["checks"], solve_s=solve_s, history=history)
     if ss.haveSolutionPath():
         path = ss.getSolutionPath()
