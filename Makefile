@@ -7,7 +7,7 @@ PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed
 PLUGINS := $(wildcard plugins/*/pyproject.toml) $(wildcard examples/*/pyproject.toml)
 
-.PHONY: setup run ablation demo test test-slow bench lint clean
+.PHONY: setup run ablation movingai demo test test-slow bench lint clean
 
 $(STAMP): pyproject.toml $(PLUGINS)
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,11 @@ run: setup
 # Each IDBO and IDWA component, and the harness's help, changed alone (1,400 runs, about 90 s on 2 cores).
 ablation: setup
 	$(VENV)/bin/harness run suites/ablation.toml
+
+# Every global planner on 116 problems of the ten shipped MovingAI maps (4,292 runs, about
+# TIME_MOVINGAI on 2 cores) into reports/movingai/: per-map and per-bucket tables.
+movingai: setup
+	$(VENV)/bin/harness run suites/movingai.toml
 
 # Single plans and one closed-loop episode as pictures under reports/demo/.
 demo: setup
