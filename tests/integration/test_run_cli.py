@@ -38,7 +38,7 @@ def smoke_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("smoke")
     proc = harness("run", str(SMOKE), "--out", str(out), "-j", "2", "--quiet")
     assert proc.returncode == 0, proc.stderr
-    assert "12 runs planned, 0 already stored, 12 run now (0 failed)" in proc.stdout
+    assert "11 runs planned, 0 already stored, 11 run now (0 failed)" in proc.stdout
     return out
 
 
@@ -46,9 +46,10 @@ def test_validate_prints_what_would_run() -> None:
     proc = harness("validate", str(SMOKE), "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
-    assert data["runs"] == 12
+    assert data["runs"] == 11
     counts = {(c["scenario"], c["planner"]): c["runs"] for c in data["counts"]}
-    assert counts[("dense", "astar")] == 2 and counts[("single", "idbo-small+idwa")] == 2
+    # astar is deterministic: one run whatever the 2 repetitions
+    assert counts[("dense", "astar")] == 1 and counts[("dense", "gwo-small")] == 2 and counts[("single", "idbo-small+idwa")] == 2
 
 
 def test_validate_warns_where_repetitions_cannot_reach_alpha(tmp_path: Path) -> None:
@@ -64,7 +65,7 @@ def test_validate_warns_where_repetitions_cannot_reach_alpha(tmp_path: Path) -> 
 
 def test_run_stores_every_run_and_writes_the_report(smoke_out: Path) -> None:
     rows = runs_in(smoke_out / "results.sqlite")
-    assert len(rows) == 12 and all(status == "ok" for _, status, _ in rows)
+    assert len(rows) == 11 and all(status == "ok" for _, status, _ in rows)
     for name in ("report.md", "report.html", "tables/runs.csv", "tables/plan_summary.csv",
                  "tables/plan_comparisons.csv", "figures/plan_length.png",
                  "figures/convergence.png", "figures/ecdf_length_ratio.png",
@@ -85,7 +86,7 @@ def test_a_second_run_skips_what_is_stored(smoke_out: Path) -> None:
     before = runs_in(smoke_out / "results.sqlite")
     proc = harness("run", str(SMOKE), "--out", str(smoke_out), "--quiet", "--no-report")
     assert proc.returncode == 0, proc.stderr
-    assert "12 already stored, 0 run now" in proc.stdout
+    assert "11 already stored, 0 run now" in proc.stdout
     assert runs_in(smoke_out / "results.sqlite") == before
 
 
@@ -95,7 +96,7 @@ def test_export_csv_and_parquet(smoke_out: Path, tmp_path: Path) -> None:
         assert proc.returncode == 0, proc.stderr
         read = pd.read_csv if fmt == "csv" else pd.read_parquet
         runs = read(tmp_path / fmt / f"runs.{fmt}")
-        assert len(runs) == 12 and {"run_key", "planner", "length", "status"} <= set(runs.columns)
+        assert len(runs) == 11 and {"run_key", "planner", "length", "status"} <= set(runs.columns)
         steps = read(tmp_path / fmt / f"steps.{fmt}")
         assert steps["run_key"].nunique() == 2  # the two pipeline episodes
         conv = read(tmp_path / fmt / f"convergence.{fmt}")

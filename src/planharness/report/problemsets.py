@@ -77,23 +77,31 @@ def bucket_figure(frame: pd.DataFrame, colors: Mapping[str, Any]) -> Figure:
     A bucket where a planner fails in half its runs or more has an infinite median: its line
     breaks there (the top panel shows why).
     """
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True,
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.5, 7.0), sharex=True,
                                       constrained_layout=True)
-    for planner, g in frame.groupby("planner", sort=True):
+    buckets = sorted(int(b) for b in frame["bucket"].unique())
+    slot = {b: k for k, b in enumerate(buckets)}  # evenly spaced: buckets are not
+    planners = sorted(frame["planner"].unique())
+    width = 0.6 / max(1, len(planners))
+    for n, (planner, g) in enumerate(frame.groupby("planner", sort=True)):
         g = g.sort_values("bucket")
         color = colors.get(str(planner))
-        x = g["bucket"].to_numpy(float)
-        top.plot(x, 100 * g["feasible"], marker="o", ms=3, color=color, label=str(planner))
-        top.fill_between(x, 100 * g["feasible_lo"], 100 * g["feasible_hi"], color=color,
-                         alpha=0.12, lw=0)
+        x = g["bucket"].map(slot).to_numpy(float) + (n - (len(planners) - 1) / 2) * width
+        rate = 100 * g["feasible"].to_numpy(float)
+        err = np.stack([rate - 100 * g["feasible_lo"].to_numpy(float),
+                        100 * g["feasible_hi"].to_numpy(float) - rate]).clip(min=0.0)
+        top.errorbar(x, rate, yerr=err, marker="o", ms=3, lw=1, elinewidth=0.6, capsize=0,
+                     color=color, label=str(planner))
         y = g["ratio"].to_numpy(float)
-        y = np.where(np.isfinite(y), y, np.nan)
-        bottom.plot(x, y, marker="o", ms=3, color=color, label=str(planner))
-    top.set_ylabel("feasible runs (%)")
+        bottom.plot(x, np.where(np.isfinite(y), y, np.nan), marker="o", ms=3, lw=1,
+                    color=color, label=str(planner))
+    top.set_ylabel("feasible runs (%), Wilson 95 % interval")
     top.set_ylim(-3, 103)
     top.legend(fontsize=7, ncol=3, loc="lower left")
     bottom.set_ylabel("length / exact optimum\n(median over every run)")
-    bottom.set_xlabel("bucket (MovingAI: published 8-connected length // 4)")
+    bottom.set_xlabel("bucket (MovingAI: published 8-connected length // 4), pooled over the "
+                      "maps that have it")
+    bottom.set_xticks(range(len(buckets)), [str(b) for b in buckets])
     bottom.axhline(1.0, color="0.5", lw=0.8, ls="--")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)

@@ -27,7 +27,7 @@ def test_keys_are_the_same_in_another_process(tmp_path: Path) -> None:
     here = [r.run_key for r in expand(load_suite(SMOKE, load_registry()))]
     there = subprocess.run([sys.executable, "-c", KEYS], capture_output=True, text=True,
                            check=True, env={"PYTHONHASHSEED": "123"}).stdout.split()
-    assert here == there and len(set(here)) == len(here) == 12
+    assert here == there and len(set(here)) == len(here) == 11  # astar runs once
 
 
 def test_keys_change_with_seed_params_budget_and_scenario(tmp_path: Path) -> None:
@@ -40,6 +40,7 @@ def test_keys_change_with_seed_params_budget_and_scenario(tmp_path: Path) -> Non
     assert budget[0] != base[0]
     moved = keys(text.replace("goal = [19.5, 19.5]", "goal = [18.5, 19.5]"), tmp_path)
     assert moved[0] != base[0]
-    # Adding a planner adds runs without changing anyone else's key.
+    # Adding a planner adds runs without changing anyone else's key; exact is deterministic,
+    # so it runs once whatever the suite's 2 repetitions.
     more = keys(text + '\n[[planner]]\nplugin = "exact"\nscenarios = ["dense"]\n', tmp_path)
-    assert set(base) < set(more) and len(more) == len(base) + 2
+    assert set(base) < set(more) and len(more) == len(base) + 1
