@@ -78,6 +78,15 @@ change = -0.065
 """
 
 # (file stem, replace this, with that, the error line contains)
+SCEN_AT = '[[scenario]]\nid = "single"'
+ROOM = 'scen = "movingai/room-32-32-4"\n'
+
+
+def scen_case(stem: str, body: str, expect: str) -> tuple[str, str, str, str]:
+    """A case that adds one ``scen`` scenario entry (``body``) to the good suite."""
+    return (stem, SCEN_AT, f"[[scenario]]\n{body}\n\n{SCEN_AT}", expect)
+
+
 SUITE_CASES: list[tuple[str, str, str, str]] = [
     # [suite]
     ("suite-name-missing", 'name = "bad"\n', "", "suite.name: required"),
@@ -198,35 +207,37 @@ SUITE_CASES: list[tuple[str, str, str, str]] = [
      "overrides = { dt = -0.1 }", "overrides.dt"),
     ("scenario-overrides-dt-tiny", "overrides = { time_limit_s = 60.0 }",
      "overrides = { dt = 1e-9 }", "steps"),
-    # [[scenario]] with scen: a MovingAI problem set
-    ("scen-unknown-key", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nbucket = [0]\n\n[[scenario]]\nid = "single"', "scenario[1].bucket: unknown key"),
-    ("scen-bucket-absent", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nbuckets = [0, 99]\n\n[[scenario]]\nid = "single"', "scenario[1].buckets[1]: 99 is not a bucket of this file; valid: 0-12"),
-    ("scen-bucket-negative", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nbuckets = [-1]\n\n[[scenario]]\nid = "single"', "scenario[1].buckets[0] = -1"),
-    ("scen-bucket-string", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nbuckets = "all"\n\n[[scenario]]\nid = "single"', "scenario[1].buckets = 'all'"),
-    ("scen-bucket-twice", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nbuckets = [1, 1]\n\n[[scenario]]\nid = "single"', "lists a bucket twice"),
-    ("scen-sample-zero", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nsample = 0\n\n[[scenario]]\nid = "single"', "scenario[1].sample = 0"),
-    ("scen-index-out-of-range", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nproblems = [3, 130]\n\n[[scenario]]\nid = "single"', "scenario[1].problems[1]: 130 is not a problem index of this file; valid: 0 to 129"),
-    ("scen-index-negative", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nproblems = [-2]\n\n[[scenario]]\nid = "single"', "scenario[1].problems[0] = -2"),
-    ("scen-problems-and-buckets", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nproblems = [1]\nbuckets = [0]\n\n[[scenario]]\nid = "single"', "either problems"),
-    ("scen-missing-file", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "nowhere.scen"\n\n[[scenario]]\nid = "single"', "scenario[1].scen: 'nowhere.scen': no such file"),
-    ("scen-unknown-builtin", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/nope"\n\n[[scenario]]\nid = "single"', "no built-in map with .scen problems"),
-    ("scen-broken-file", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "../maps/scen-eight-fields.scen"\n\n[[scenario]]\nid = "single"', "scenario[1].scen"),
-    ("scen-with-start", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nscen = "movingai/room-32-32-4"\nstart = [0.5, 0.5]\n\n[[scenario]]\nid = "single"', "scenario[1].start: not with scen"),
-    ("scen-buckets-without-scen", '[[scenario]]\nid = "single"',
-     '[[scenario]]\nid = "x"\nmap = "paper/static-dense"\nstart = [0.5, 0.5]\ngoal = [19.5, 19.5]\nbuckets = [1]\n\n[[scenario]]\nid = "single"', "scenario[1].buckets: only with scen"),
+    # [[scenario]] with scen: a MovingAI problem set (a scenario entry added before "single")
+    scen_case("scen-unknown-key", ROOM + 'bucket = [0]',
+              "scenario[1].bucket: unknown key"),
+    scen_case("scen-bucket-absent", ROOM + 'buckets = [0, 99]',
+              "scenario[1].buckets[1]: 99 is not a bucket of this file; valid: 0-12"),
+    scen_case("scen-bucket-negative", ROOM + 'buckets = [-1]',
+              "scenario[1].buckets[0] = -1"),
+    scen_case("scen-bucket-string", ROOM + 'buckets = "all"',
+              "scenario[1].buckets = 'all'"),
+    scen_case("scen-bucket-twice", ROOM + 'buckets = [1, 1]',
+              "lists a bucket twice"),
+    scen_case("scen-sample-zero", ROOM + 'sample = 0',
+              "scenario[1].sample = 0"),
+    scen_case("scen-index-out-of-range", ROOM + 'problems = [3, 130]',
+              "scenario[1].problems[1]: 130 is not a problem index of this file; valid: 0 to 129"),
+    scen_case("scen-index-negative", ROOM + 'problems = [-2]',
+              "scenario[1].problems[0] = -2"),
+    scen_case("scen-problems-and-buckets", ROOM + 'problems = [1]\nbuckets = [0]',
+              "either problems"),
+    scen_case("scen-missing-file", 'scen = "nowhere.scen"',
+              "scenario[1].scen: 'nowhere.scen': no such file"),
+    scen_case("scen-unknown-builtin", 'scen = "movingai/nope"',
+              "no built-in map with .scen problems"),
+    scen_case("scen-broken-file", 'scen = "../maps/scen-eight-fields.scen"',
+              "scenario[1].scen"),
+    scen_case("scen-with-start", ROOM + 'start = [0.5, 0.5]',
+              "scenario[1].start: not with scen"),
+    scen_case("scen-buckets-without-scen",
+              'id = "x"\nmap = "paper/static-dense"\nstart = [0.5, 0.5]\n'
+              'goal = [19.5, 19.5]\nbuckets = [1]',
+              "scenario[1].buckets: only with scen"),
     ("scenario-overrides-time-inf", "overrides = { time_limit_s = 60.0 }",
      "overrides = { time_limit_s = inf }", "overrides.time_limit_s = inf"),
     ("scenario-overrides-time-nan", "overrides = { time_limit_s = 60.0 }",

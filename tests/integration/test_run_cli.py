@@ -49,7 +49,8 @@ def test_validate_prints_what_would_run() -> None:
     assert data["runs"] == 11
     counts = {(c["scenario"], c["planner"]): c["runs"] for c in data["counts"]}
     # astar is deterministic: one run whatever the 2 repetitions
-    assert counts[("dense", "astar")] == 1 and counts[("dense", "gwo-small")] == 2 and counts[("single", "idbo-small+idwa")] == 2
+    assert counts[("dense", "astar")] == 1 and counts[("dense", "gwo-small")] == 2
+    assert counts[("single", "idbo-small+idwa")] == 2
 
 
 def test_validate_warns_where_repetitions_cannot_reach_alpha(tmp_path: Path) -> None:
