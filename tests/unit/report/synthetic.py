@@ -46,8 +46,10 @@ def write_store(out: Path, *, scenarios: list[str], plan: dict[str, float],
             conn.executemany("INSERT OR REPLACE INTO meta VALUES (?, ?)", meta.items())
             occ = np.zeros((4, 4), dtype=np.uint8)
             for s in scenarios:
-                conn.execute("INSERT INTO scenarios VALUES (?, ?, 4, 4, 1.0, 0, 0, ?, 0.5, 0.5, "
-                             "3.5, 3.5, 0.0, ?, ?)",
+                conn.execute("INSERT INTO scenarios (scenario, map_name, height, width, "
+                             "resolution, origin_x, origin_y, occ, start_x, start_y, goal_x, "
+                             "goal_y, robot_radius, optimum, definition) VALUES (?, ?, 4, 4, "
+                             "1.0, 0, 0, ?, 0.5, 0.5, 3.5, 3.5, 0.0, ?, ?)",
                              (s, "m", _npy(occ), OPTIMUM,
                               json.dumps({"robot": {"v_max": V_MAX}})))
             n = 0
