@@ -36,7 +36,7 @@ from planharness.report.figures import (
     palette,
     paths_figure,
 )
-from planharness.report.problemsets import bucket_figure, shown_tables
+from planharness.report.problemsets import bucket_figure, pooled_ecdf_figure, shown_tables
 from planharness.results.store import DB_NAME, ResultStore, unblob
 from planharness.suites.schema import DEFAULT_PIPELINE_PRIMARY, DEFAULT_PRIMARY
 
@@ -458,8 +458,10 @@ class _Builder:
         self.doc.add(d.Heading(KIND_TITLES[kind]))
         self.tables[f"{kind}_summary"] = summarise(df, self.metrics(kind))
         if kind == "plan" and "length_ratio" in df and df["length_ratio"].notna().any():
-            self.figure(ecdf_figure(df, colors=self.colors), "ecdf_length_ratio",
-                        "ECDF of path length / exact any-angle optimum (post-processed).")
+            self.figure(pooled_ecdf_figure(df, self.colors), "ecdf_length_ratio",
+                        "Share of every run (all scenarios pooled) whose post-processed length "
+                        "/ exact any-angle optimum is at most x; a curve ends at its planner's "
+                        "feasibility rate (a run without a feasible path never arrives).")
         self.doc.add(d.Paragraph(
             f"The suite sets report.per_scenario = false: no figure or detail per scenario "
             f"({df['scenario'].nunique()} scenarios); every scenario's figures are in "

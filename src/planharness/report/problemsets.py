@@ -24,6 +24,8 @@ GROUPS = {"problem_set": "map", "bucket": "bucket"}
 def _ratio_cell(value: float, lo: float, hi: float) -> str:
     if math.isinf(value):
         return "∞"
+    if math.isinf(hi):  # fewer than half the runs failed, but a resample can reach them
+        return f"{fmt(value)} [{fmt(lo)}, ∞]"
     return fmt_ci(value, lo, hi)
 
 
@@ -105,4 +107,33 @@ def bucket_figure(frame: pd.DataFrame, colors: Mapping[str, Any]) -> Figure:
     bottom.axhline(1.0, color="0.5", lw=0.8, ls="--")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
+    return fig
+
+
+def pooled_ecdf_figure(df: pd.DataFrame, colors: Mapping[str, Any],
+                       column: str = "length_ratio") -> Figure:
+    """The share of *every* run (all scenarios pooled) whose length / exact optimum is at most
+    x, one step curve per planner: a curve ends at its planner's feasibility rate, since a run
+    without a feasible path never arrives (survivors are not rescaled to 100 %)."""
+    fig, ax = plt.subplots(figsize=(8.0, 4.5), constrained_layout=True)
+    top = 1.0
+    for planner, g in df.groupby("planner", sort=True):
+        ok = g["status"].eq("ok") & (g["feasible"].fillna(0) > 0.5)
+        # a feasible run without a ratio (a problem whose start is its goal) has none to show
+        g = g[~(ok & g[column].isna())]
+        ok = ok.loc[g.index]
+        x = np.sort(g.loc[ok, column].to_numpy(float))
+        if not len(x):
+            continue
+        top = max(top, float(np.quantile(x, 0.95)))
+        y = np.arange(1, len(x) + 1) / len(g)
+        ax.step(np.concatenate([[1.0], x]), np.concatenate([[0.0], y]), where="post",
+                color=colors.get(str(planner)), label=f"{planner} ({100 * len(x) / len(g):.0f} %)")
+    ax.set_xlim(0.99, min(top, 4.0))
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("length / exact optimum")
+    ax.set_ylabel("share of every run")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="lower right", title="planner (feasible runs)",
+              title_fontsize=7)
     return fig
