@@ -389,7 +389,7 @@ class _Builder:
                 self.figure(bucket_figure(frame, self.colors), "problemset_by_bucket",
                             "Against the bucket (the published optimal length // 4, so "
                             "longer problems to the right): the feasibility rate with its "
-                            "Wilson band (top) and the median length / exact optimum over "
+                            "Wilson interval (top) and the median length / exact optimum over "
                             "every run (bottom; a line breaks where a planner fails in half "
                             "its runs or more).")
 

@@ -65,10 +65,12 @@ def shown_tables(frame: pd.DataFrame, by: str) -> list[tuple[pd.DataFrame, str]]
         f"For reading only, not as the whole: length / exact optimum per {what}, the median "
         f"over the feasible runs alone and how many there were (survivors are the easier "
         f"problems)."))
-    out.append((_wide(frame, by, lambda r: fmt_ci(r["planning_time_s"], r["planning_time_s_lo"],
-                                                    r["planning_time_s_hi"])),
-                f"Planning time (s) per {what}: the median over every run (a failed search "
-                f"spends its time too), with its bootstrap 95 % interval."))
+    out.append((_wide(frame, by, lambda r: fmt_ci(1e3 * r["planning_time_s"],
+                                                    1e3 * r["planning_time_s_lo"],
+                                                    1e3 * r["planning_time_s_hi"])),
+                f"Planning time (ms) per {what}: the median over every run (a failed search "
+                f"spends its time too), with its bootstrap 95 % interval; wall time in the "
+                f"worker, so it grows with the machine's load (the campaign's provenance)."))
     return out
 
 
