@@ -20,7 +20,7 @@ $(STAMP): pyproject.toml $(PLUGINS)
 
 setup: $(STAMP)
 
-# The main job: the paper reproduced (suites/paper.toml, 720 runs, about 50 s on 2 cores) into
+# The main job: the paper reproduced (suites/paper.toml, 604 runs, about 50 s on 2 cores) into
 # reports/paper/ (results.sqlite, report.md, report.html, figures/, tables/).
 run: setup
 	$(VENV)/bin/harness run suites/paper.toml
@@ -29,8 +29,9 @@ run: setup
 ablation: setup
 	$(VENV)/bin/harness run suites/ablation.toml
 
-# Every global planner on 116 problems of the ten shipped MovingAI maps (4,292 runs, about
-# TIME_MOVINGAI on 2 cores) into reports/movingai/: per-map and per-bucket tables.
+# Every global planner on 116 problems of the ten shipped MovingAI maps (4,292 runs; 13 minutes
+# measured on 2 cores shared with other jobs, load 7-12) into reports/movingai/: per-map and
+# per-bucket tables.
 movingai: setup
 	$(VENV)/bin/harness run suites/movingai.toml
 
