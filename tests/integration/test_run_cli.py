@@ -176,7 +176,8 @@ def result_rows(db: Path) -> list[tuple[object, ...]]:
 
 @pytest.fixture(scope="module")
 def long_suite(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[tuple[object, ...]]]:
-    """A 36-run suite and the rows of an uninterrupted run of it."""
+    """A 31-run suite (smoke with 6 repetitions; astar, deterministic, runs once) and the rows
+    of an uninterrupted run of it."""
     root = tmp_path_factory.mktemp("long")
     suite = root / "long.toml"
     suite.write_text(SMOKE.read_text().replace("repetitions = 2", "repetitions = 6")
@@ -206,12 +207,12 @@ def test_an_interrupted_suite_resumes_and_loses_nothing(
     proc.communicate(timeout=120)
     assert proc.returncode != 0
     kept = runs_in(db)
-    assert 3 <= len(kept) < 36
+    assert 3 <= len(kept) < 31
     again = harness("run", str(suite), "--out", str(out), "-j", "2", "--quiet", "--no-report")
     assert again.returncode == 0, again.stderr
-    assert f"{len(kept)} already stored, {36 - len(kept)} run now" in again.stdout
+    assert f"{len(kept)} already stored, {31 - len(kept)} run now" in again.stdout
     final = runs_in(db)
-    assert len(final) == 36 and set(kept) <= set(final)
+    assert len(final) == 31 and set(kept) <= set(final)
     assert result_rows(db) == whole  # every run exactly once, the same rows as one whole run
 
 

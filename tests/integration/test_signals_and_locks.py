@@ -125,7 +125,7 @@ def test_one_driver_per_folder_and_a_stale_lock_is_taken_over(
     third = subprocess.run([HARNESS, "run", str(long_suite), "--out", str(out), "--quiet",
                             "--no-report", "-j", "2"], capture_output=True, text=True, timeout=600)
     assert third.returncode == 0, third.stderr
-    assert stored(out / "results.sqlite") == 36
+    assert stored(out / "results.sqlite") == 31  # smoke x 6 repetitions; astar runs once
 
 
 @pytest.mark.parametrize("fault,status", [("none", "invalid_result"),
