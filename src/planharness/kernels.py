@@ -211,13 +211,154 @@ def _segments_free_loop(pad: Any, a: Any, b: Any) -> Any:
     return out
 
 
+# -- corner pairs of the exact reference's visibility graph -------------------------------------
+#: Fractions of a segment probed before the exact rule, midpoint first (cheap rejection).
+PROBE_EIGHTHS = (4, 2, 6, 1, 3, 5, 7)
+#: A probe rejects only at least this far (grid units) inside an occupied cell, well clear of the
+#: rule's snapping (1e-9) and of rounding in ``a + (b - a) · t``: a rejection is always the rule's.
+PROBE_MARGIN = 1e-6
+#: Pair stages, in order: not tangent, rejected by a probe, by the cell raster walk, by the exact
+#: rule, and kept.
+NOT_TANGENT, PROBED, RASTER, BLOCKED, KEPT = 0, 1, 2, 3, 4
+
+
+def _not_tangent(qx: int, qy: int, eu: float, ev: float) -> bool:
+    """Whether the line along ``(eu, ev)`` through a corner with quadrant ``(qx, qy)`` enters its
+    occupied cell on either side (``(0, 0)``: no corner, never)."""
+    return (qx * eu > 0 and qy * ev > 0) or (qx * eu < 0 and qy * ev < 0)
+
+
+def _pair_stage(pad: Any, u0: float, v0: float, qx0: int, qy0: int, u1: float, v1: float,
+                qx1: int, qy1: int) -> int:
+    """Where a candidate edge ``(u0, v0) -> (u1, v1)`` (snapped grid units) stops.
+
+    1. Tangency: the line through each end that has a quadrant ``(qx, qy)`` (``(0, 0)``: none)
+       must not enter that corner's occupied cell on either side, so ``e = b - a`` must not
+       point into the cell's cone or out of the opposite one. A shortest path only ever grazes
+       a corner, and an edge that leaves into the cell is blocked anyway.
+    2. Probes: a point at ``k/8`` of the way strictly inside an occupied cell (by
+       :data:`PROBE_MARGIN`) rejects it in O(1), where the exact rule would walk to it.
+    3. The exact rule judges every pair left.
+    """
+    eu, ev = u1 - u0, v1 - v0
+    if _not_tangent(qx0, qy0, eu, ev) or _not_tangent(qx1, qy1, eu, ev):
+        return NOT_TANGENT
+    height, width = pad.shape[0] - 2, pad.shape[1] - 2
+    for k in PROBE_EIGHTHS:
+        t = k * 0.125
+        u, v = u0 + eu * t, v0 + ev * t
+        fu, fv = math.floor(u), math.floor(v)
+        if (u - fu > PROBE_MARGIN and fu + 1 - u > PROBE_MARGIN and v - fv > PROBE_MARGIN
+                and fv + 1 - v > PROBE_MARGIN and -1 <= fu <= width and -1 <= fv <= height
+                and pad[fv + 1, fu + 1] != 0):
+            return PROBED
+    return KEPT if _segment_free(pad, u0, v0, u1, v1) else BLOCKED
+
+
+def _raster_blocked(pad: Any, u0: int, v0: int, u1: int, v1: int) -> bool:
+    """Whether a segment between grid vertices enters the open interior of an occupied cell.
+
+    The cells it enters, walked in order with integer arithmetic (Amanatides & Woo 1987):
+    crossing vertical line ``a`` at ``t = a/|du|`` and horizontal line ``b`` at ``t = b/|dv|``
+    compare as ``a·|dv|`` against ``b·|du|``; a tie is a vertex, passed diagonally. Rule 1 of
+    the exact rule alone: axis-aligned segments, which enter no interior, are never rejected.
+    """
+    du, dv = u1 - u0, v1 - v0
+    if du == 0 or dv == 0:
+        return False
+    su, sv = (1 if du > 0 else -1), (1 if dv > 0 else -1)
+    nu, nv = abs(du), abs(dv)
+    cu, cv = (u0 if su > 0 else u0 - 1), (v0 if sv > 0 else v0 - 1)
+    a = b = 1  # the next vertical and horizontal lines to cross, counted from the start
+    while True:
+        if pad[cv + 1, cu + 1] != 0:
+            return True
+        if a >= nu and b >= nv:
+            return False
+        ta, tb = a * nv, b * nu
+        if ta <= tb:
+            cu += su
+            a += 1
+        if tb <= ta:
+            cv += sv
+            b += 1
+
+
+def _corner_graph_loop(pad: Any, corners: Any, quadrant: Any) -> Any:
+    """Every corner pair ``i < j`` through :func:`_pair_stage`'s tangency and probes, then
+    :func:`_raster_blocked`, then the exact rule.
+
+    Parameters
+    ----------
+    pad : (H+2, W+2) uint8
+    corners : (m, 2) int64
+        Corner positions in grid units (vertices).
+    quadrant : (m, 2) int64
+        Each corner's occupied-cell direction.
+
+    Returns
+    -------
+    edges : (e, 2) int64
+        Kept pairs, sorted by ``i`` then ``j``.
+    counts : (5,) int64
+        Pairs ending at each stage (:data:`NOT_TANGENT` … :data:`KEPT`).
+    """
+    m = corners.shape[0]
+    capacity = 8 * m + 16
+    edges = np.empty((capacity, 2), dtype=np.int64)
+    counts = np.zeros(5, dtype=np.int64)
+    n = 0
+    for i in range(m):
+        ui, vi, qxi, qyi = corners[i, 0], corners[i, 1], quadrant[i, 0], quadrant[i, 1]
+        for j in range(i + 1, m):
+            uj, vj = corners[j, 0], corners[j, 1]
+            eu, ev = uj - ui, vj - vi
+            if _not_tangent(qxi, qyi, eu, ev) or _not_tangent(quadrant[j, 0], quadrant[j, 1],
+                                                            eu, ev):
+                counts[NOT_TANGENT] += 1
+                continue
+            probed = False
+            for k in PROBE_EIGHTHS:  # k/8 of the way, in eighths of a cell: exact integers
+                pu, pv = 8 * ui + eu * k, 8 * vi + ev * k
+                if pu % 8 != 0 and pv % 8 != 0 and pad[(pv >> 3) + 1, (pu >> 3) + 1] != 0:
+                    probed = True
+                    break
+            if probed:
+                counts[PROBED] += 1
+            elif _raster_blocked(pad, ui, vi, uj, vj):
+                counts[RASTER] += 1
+            elif not _segment_free(pad, float(ui), float(vi), float(uj), float(vj)):
+                counts[BLOCKED] += 1
+            else:
+                counts[KEPT] += 1
+                if n == capacity:  # grow geometrically: kept edges are not known in advance
+                    capacity *= 2
+                    grown = np.empty((capacity, 2), dtype=np.int64)
+                    grown[:n] = edges[:n]
+                    edges = grown
+                edges[n, 0], edges[n, 1] = i, j
+                n += 1
+    return edges[:n].copy(), counts
+
+
+def _star_loop(pad: Any, u: float, v: float, corners: Any, quadrant: Any) -> Any:
+    """:func:`_pair_stage` from one snapped point (no quadrant) to every corner: ``(m,)`` int8."""
+    m = corners.shape[0]
+    out = np.empty(m, dtype=np.int8)
+    for j in range(m):
+        out[j] = _pair_stage(pad, u, v, 0, 0, float(corners[j, 0]), float(corners[j, 1]),
+                             quadrant[j, 0], quadrant[j, 1])
+    return out
+
+
 # -- compilation and choice ---------------------------------------------------------------------
-NAMES = ("segment_violation", "segments_free")
+NAMES = ("segment_violation", "segments_free", "corner_graph", "star")
 
 #: The scalar helpers as plain Python (the numpy choice's scalar rule, and what numba compiles).
 _PYTHON_HELPERS: dict[str, Callable[..., Any]] = {
     "_snap": _snap, "_cell": _cell, "_point_touches_free": _point_touches_free,
-    "_segment_free": _segment_free}
+    "_segment_free": _segment_free, "_not_tangent": _not_tangent,
+    "_pair_stage": _pair_stage, "_raster_blocked": _raster_blocked}
 #: The numba loops, compiled (or loaded from the disk cache) once per process.
 _numba_loops: dict[str, Kernel] | None = None
 #: What the callers get: name -> loop, or ``None`` for the numpy reference; empty until decided.
@@ -250,7 +391,8 @@ def _jit_all(jit: Callable[[Callable[..., Any]], Any]) -> dict[str, Kernel]:
     for helper in _PYTHON_HELPERS:
         g[helper] = jit(_PYTHON_HELPERS[helper])
     return {"segment_violation": jit(_segment_violation_loop),
-            "segments_free": jit(_segments_free_loop)}
+            "segments_free": jit(_segments_free_loop),
+            "corner_graph": jit(_corner_graph_loop), "star": jit(_star_loop)}
 
 
 def _choose(use_numba: bool) -> None:
@@ -292,6 +434,19 @@ def segments_free() -> Kernel | None:
     Called as ``(padded_uint8, a_uv, b_uv)``; see :func:`_segments_free_loop`.
     """
     return _get("segments_free")
+
+
+def corner_graph() -> Kernel | None:
+    """The compiled corner-pair loop of :func:`planharness.reference.visibility.build_graph`,
+    or ``None``. Called as ``(padded_uint8, corners, quadrant)``; see
+    :func:`_corner_graph_loop`."""
+    return _get("corner_graph")
+
+
+def star() -> Kernel | None:
+    """The compiled start/goal-to-corners loop, or ``None``. Called as ``(padded_uint8, u, v,
+    corners, quadrant)``; see :func:`_star_loop`."""
+    return _get("star")
 
 
 def scalar_rule() -> tuple[Callable[[float], float], Callable[..., bool], Callable[..., bool]]:
