@@ -220,6 +220,8 @@ PROBE_MARGIN = 1e-6
 #: Pair stages, in order: not tangent, rejected by a probe, by the cell raster walk, by the exact
 #: rule, and kept.
 NOT_TANGENT, PROBED, RASTER, BLOCKED, KEPT = 0, 1, 2, 3, 4
+# (RASTER: the cells a segment between grid vertices enters, or for an axis-aligned one the
+# prefix counts of its line, show it breaks the rule before the exact rule runs.)
 
 
 def _not_tangent(qx: int, qy: int, eu: float, ev: float) -> bool:
@@ -255,90 +257,214 @@ def _pair_stage(pad: Any, u0: float, v0: float, qx0: int, qy0: int, u1: float, v
     return KEPT if _segment_free(pad, u0, v0, u1, v1) else BLOCKED
 
 
-def _raster_blocked(pad: Any, u0: int, v0: int, u1: int, v1: int) -> bool:
-    """Whether a segment between grid vertices enters the open interior of an occupied cell.
+def _axis_blocked(tables: Any, u0: int, v0: int, u1: int, v1: int) -> bool:
+    """Whether an axis-aligned segment between grid vertices breaks rule 2 or 3, in O(1).
 
-    The cells it enters, walked in order with integer arithmetic (Amanatides & Woo 1987):
-    crossing vertical line ``a`` at ``t = a/|du|`` and horizontal line ``b`` at ``t = b/|dv|``
-    compare as ``a·|dv|`` against ``b·|du|``; a tie is a vertex, passed diagonally. Rule 1 of
-    the exact rule alone: axis-aligned segments, which enter no interior, are never rejected.
+    ``tables`` is :func:`planharness.reference.visibility.line_tables`: per grid line, prefix
+    counts of edges shared by two occupied cells and of pinch vertices. Such a segment runs
+    along its line, so rule 1 cannot apply: this is the whole exact rule for it.
     """
-    du, dv = u1 - u0, v1 - v0
-    if du == 0 or dv == 0:
-        return False
-    su, sv = (1 if du > 0 else -1), (1 if dv > 0 else -1)
-    nu, nv = abs(du), abs(dv)
-    cu, cv = (u0 if su > 0 else u0 - 1), (v0 if sv > 0 else v0 - 1)
-    a = b = 1  # the next vertical and horizontal lines to cross, counted from the start
-    while True:
-        if pad[cv + 1, cu + 1] != 0:
-            return True
-        if a >= nu and b >= nv:
-            return False
-        ta, tb = a * nv, b * nu
-        if ta <= tb:
-            cu += su
-            a += 1
-        if tb <= ta:
-            cv += sv
-            b += 1
+    h_edges, v_edges, h_pinch, v_pinch = tables
+    if v0 == v1:
+        a, b = min(u0, u1), max(u0, u1)
+        return h_edges[v0, b] > h_edges[v0, a] or h_pinch[v0, b] > h_pinch[v0, a + 1]
+    a, b = min(v0, v1), max(v0, v1)
+    return v_edges[u0, b] > v_edges[u0, a] or v_pinch[u0, b] > v_pinch[u0, a + 1]
 
 
-def _corner_graph_loop(pad: Any, corners: Any, quadrant: Any) -> Any:
-    """Every corner pair ``i < j`` through :func:`_pair_stage`'s tangency and probes, then
-    :func:`_raster_blocked`, then the exact rule.
+# The scan: from each corner, the rays of the upper half-plane that enter no occupied cell, swept
+# line by line. A ray is a direction (dx, dy) of integers with dy >= 0; rays are ordered by where
+# they cross a line above the source ("x-order"), horizontal ones at -inf and +inf.
+def _x_less(ax: int, ay: int, bx: int, by: int) -> bool:
+    """Whether ray ``a`` crosses lines above the source left of ray ``b`` (strictly)."""
+    cross = ax * by - ay * bx
+    if cross != 0:
+        return cross < 0
+    return ay == 0 and by == 0 and ax < 0 < bx
+
+
+def _floor_x(su: int, dx: int, dy: int, h: int, width: int) -> int:
+    """``floor`` of where ray ``(dx, dy)`` from column ``su`` crosses the line ``h`` above, in
+    ``[-1, width + 1]``."""
+    if dy == 0:
+        return -1 if dx < 0 else width + 1
+    return min(max(su + (dx * h) // dy, -1), width + 1)
+
+
+def _ceil_x(su: int, dx: int, dy: int, h: int, width: int) -> int:
+    if dy == 0:
+        return -1 if dx < 0 else width + 1
+    return min(max(su - ((-dx * h) // dy), -1), width + 1)
+
+
+def _scan_loop(pad: Any, corners: Any, quadrant: Any, line_ptr: Any, line_order: Any,
+               run_ptr: Any, run_lo: Any, run_hi: Any, col_ptr: Any, col_order: Any,
+               tables: Any) -> Any:
+    """The corner graph by a line-of-sight scan from each corner instead of all pairs.
+
+    From corner ``i`` at ``(su, sv)`` it keeps the closed intervals of rays (x-order) that enter
+    no occupied cell so far, starting with the whole upper half-plane, and goes up band by band:
+    each run of occupied cells in row ``r`` removes its *open* shadow, the rays strictly between
+    its leftmost and rightmost corner seen from the source (a ray through a cell's interior
+    enters it; one grazing a corner does not). Corners on line ``r + 1`` inside the intervals
+    are then exactly those seen under rule 1 of the exact rule, the same set the raster of
+    :func:`_corner_graph_loop` lets through; they go through tangency and the exact rule. The
+    scan stops when no ray is left, so its cost is the visible area's runs, not ``m``.
+    Pairs on one line (horizontal) or one column (vertical), which rule 1 never rejects, are
+    all tangent; :func:`_axis_blocked` rejects them first. Each pair is found once.
 
     Parameters
     ----------
     pad : (H+2, W+2) uint8
-    corners : (m, 2) int64
-        Corner positions in grid units (vertices).
-    quadrant : (m, 2) int64
-        Each corner's occupied-cell direction.
+    corners, quadrant : (m, 2) int64
+    line_ptr : (H+2,) int64
+        Corners on line ``v`` are ``line_order[line_ptr[v]:line_ptr[v + 1]]``, sorted by ``u``.
+    line_order : (m,) int64
+    run_ptr : (H+1,) int64
+        Occupied runs of row ``r`` (the ring's cells included) are ``[run_lo[k], run_hi[k])``
+        for ``k`` in ``run_ptr[r]:run_ptr[r + 1]``, sorted.
+    run_lo, run_hi : (n_runs,) int64
+    col_ptr : (W+2,) int64
+        Corners on column ``u`` are ``col_order[col_ptr[u]:col_ptr[u + 1]]``.
+    col_order : (m,) int64
+    tables : tuple of four 2-D int64 arrays
+        :func:`planharness.reference.visibility.line_tables`.
 
     Returns
     -------
     edges : (e, 2) int64
-        Kept pairs, sorted by ``i`` then ``j``.
-    counts : (5,) int64
-        Pairs ending at each stage (:data:`NOT_TANGENT` … :data:`KEPT`).
+        Kept pairs ``i < j`` (unsorted).
+    tests : int
+        Exact-rule tests spent (the numpy stages' ``BLOCKED + KEPT``).
     """
     m = corners.shape[0]
+    height, width = pad.shape[0] - 2, pad.shape[1] - 2
     capacity = 8 * m + 16
     edges = np.empty((capacity, 2), dtype=np.int64)
-    counts = np.zeros(5, dtype=np.int64)
     n = 0
-    for i in range(m):
-        ui, vi, qxi, qyi = corners[i, 0], corners[i, 1], quadrant[i, 0], quadrant[i, 1]
-        for j in range(i + 1, m):
-            uj, vj = corners[j, 0], corners[j, 1]
-            eu, ev = uj - ui, vj - vi
-            if _not_tangent(qxi, qyi, eu, ev) or _not_tangent(quadrant[j, 0], quadrant[j, 1],
-                                                            eu, ev):
-                counts[NOT_TANGENT] += 1
+    tests = 0
+    # Interval buffers: rays (lx, ly) .. (rx, ry), double-buffered.
+    line_u = np.empty(m, dtype=np.int64)  # u of line_order's corners, for binary search
+    for k in range(m):
+        line_u[k] = corners[line_order[k], 0]
+    cap_iv = 64
+    cur = np.empty((cap_iv, 4), dtype=np.int64)
+    nxt = np.empty((cap_iv, 4), dtype=np.int64)
+    for step in range(3):
+        # 0: the scan (pairs across lines); 1: pairs on one line; 2: pairs on one column.
+        for i in range(m):
+            su, sv = corners[i, 0], corners[i, 1]
+            if step == 1 or step == 2:
+                ptr, order, at = (line_ptr, line_order, sv) if step == 1 else (col_ptr,
+                                                                               col_order, su)
+                for k in range(ptr[at], ptr[at + 1]):
+                    j = order[k]
+                    if j <= i:
+                        continue
+                    eu, ev = corners[j, 0] - su, corners[j, 1] - sv
+                    if _not_tangent(quadrant[i, 0], quadrant[i, 1], eu, ev) or _not_tangent(
+                            quadrant[j, 0], quadrant[j, 1], eu, ev):
+                        continue
+                    if _axis_blocked(tables, su, sv, corners[j, 0], corners[j, 1]):
+                        continue
+                    tests += 1
+                    if _segment_free(pad, float(su), float(sv), float(corners[j, 0]),
+                                     float(corners[j, 1])):
+                        if n == capacity:
+                            capacity *= 2
+                            grown = np.empty((capacity, 2), dtype=np.int64)
+                            grown[:n] = edges[:n]
+                            edges = grown
+                        edges[n, 0], edges[n, 1] = i, j
+                        n += 1
                 continue
-            probed = False
-            for k in PROBE_EIGHTHS:  # k/8 of the way, in eighths of a cell: exact integers
-                pu, pv = 8 * ui + eu * k, 8 * vi + ev * k
-                if pu % 8 != 0 and pv % 8 != 0 and pad[(pv >> 3) + 1, (pu >> 3) + 1] != 0:
-                    probed = True
-                    break
-            if probed:
-                counts[PROBED] += 1
-            elif _raster_blocked(pad, ui, vi, uj, vj):
-                counts[RASTER] += 1
-            elif not _segment_free(pad, float(ui), float(vi), float(uj), float(vj)):
-                counts[BLOCKED] += 1
-            else:
-                counts[KEPT] += 1
-                if n == capacity:  # grow geometrically: kept edges are not known in advance
-                    capacity *= 2
-                    grown = np.empty((capacity, 2), dtype=np.int64)
-                    grown[:n] = edges[:n]
-                    edges = grown
-                edges[n, 0], edges[n, 1] = i, j
-                n += 1
-    return edges[:n].copy(), counts
+            cur[0, 0], cur[0, 1], cur[0, 2], cur[0, 3] = -1, 0, 1, 0
+            count = 1
+            r = sv
+            while count > 0 and r < height:
+                h0, h1 = r - sv, r + 1 - sv
+                # The band's x-extent within the rays, to find the runs that can matter.
+                lx, ly, rx, ry = cur[0, 0], cur[0, 1], cur[count - 1, 2], cur[count - 1, 3]
+                xlo = min(_floor_x(su, lx, ly, h0, width) if h0 > 0 or ly == 0 else su,
+                          _floor_x(su, lx, ly, h1, width))
+                xhi = max(_ceil_x(su, rx, ry, h0, width) if h0 > 0 or ry == 0 else su,
+                          _ceil_x(su, rx, ry, h1, width))
+                lo_k, hi_k = run_ptr[r], run_ptr[r + 1]
+                k = lo_k + np.searchsorted(run_hi[lo_k:hi_k], xlo, side="right")
+                while k < hi_k and run_lo[k] < xhi and count > 0:
+                    x0, x1 = run_lo[k], run_hi[k]
+                    k += 1
+                    # The run's leftmost and rightmost corners seen from the source.
+                    have = False
+                    ax = ay = bx = by = 0
+                    for c in range(4):
+                        cx = (x0 if c % 2 == 0 else x1) - su
+                        cy = h0 if c < 2 else h1
+                        if cx == 0 and cy == 0:
+                            continue
+                        if not have:
+                            ax, ay, bx, by, have = cx, cy, cx, cy, True
+                            continue
+                        if _x_less(cx, cy, ax, ay):
+                            ax, ay = cx, cy
+                        if _x_less(bx, by, cx, cy):
+                            bx, by = cx, cy
+                    # Remove the open shadow (a, b) from every interval.
+                    if 2 * count > nxt.shape[0]:
+                        nxt = np.empty((2 * count + 4, 4), dtype=np.int64)
+                    kept = 0
+                    for q in range(count):
+                        lx, ly, rx, ry = cur[q, 0], cur[q, 1], cur[q, 2], cur[q, 3]
+                        if not (_x_less(ax, ay, rx, ry) and _x_less(lx, ly, bx, by)):
+                            nxt[kept, 0], nxt[kept, 1], nxt[kept, 2], nxt[kept, 3] = \
+                                lx, ly, rx, ry
+                            kept += 1
+                            continue
+                        # [l, a] and [b, r] survive, unless only horizontal rays are left in
+                        # them (they reach no line above: pairs on the source's line are
+                        # step 1's).
+                        if not _x_less(ax, ay, lx, ly) and not (ay == 0 and ax < 0):
+                            nxt[kept, 0], nxt[kept, 1], nxt[kept, 2], nxt[kept, 3] = \
+                                lx, ly, ax, ay
+                            kept += 1
+                        if not _x_less(rx, ry, bx, by) and not (by == 0 and bx > 0):
+                            nxt[kept, 0], nxt[kept, 1], nxt[kept, 2], nxt[kept, 3] = \
+                                bx, by, rx, ry
+                            kept += 1
+                    cur, nxt = nxt, cur
+                    count = kept
+                # Corners on line r + 1 within the rays.
+                y = r + 1
+                last = -2
+                for q in range(count):
+                    x_from = max(_ceil_x(su, cur[q, 0], cur[q, 1], h1, width), last + 1)
+                    x_to = _floor_x(su, cur[q, 2], cur[q, 3], h1, width)
+                    if x_to < x_from:
+                        continue
+                    last = x_to
+                    lo_c, hi_c = line_ptr[y], line_ptr[y + 1]
+                    kk = lo_c + np.searchsorted(line_u[lo_c:hi_c], x_from)
+                    while kk < hi_c and line_u[kk] <= x_to:
+                        j = line_order[kk]
+                        kk += 1
+                        eu, ev = corners[j, 0] - su, corners[j, 1] - sv
+                        if eu == 0:  # vertical: step 2
+                            continue
+                        if _not_tangent(quadrant[i, 0], quadrant[i, 1], eu, ev) or \
+                                _not_tangent(quadrant[j, 0], quadrant[j, 1], eu, ev):
+                            continue
+                        tests += 1
+                        if _segment_free(pad, float(su), float(sv), float(corners[j, 0]),
+                                         float(corners[j, 1])):
+                            if n == capacity:
+                                capacity *= 2
+                                grown = np.empty((capacity, 2), dtype=np.int64)
+                                grown[:n] = edges[:n]
+                                edges = grown
+                            edges[n, 0], edges[n, 1] = min(i, j), max(i, j)
+                            n += 1
+                r += 1
+    return edges[:n].copy(), tests
 
 
 def _star_loop(pad: Any, u: float, v: float, corners: Any, quadrant: Any) -> Any:
@@ -352,13 +478,14 @@ def _star_loop(pad: Any, u: float, v: float, corners: Any, quadrant: Any) -> Any
 
 
 # -- compilation and choice ---------------------------------------------------------------------
-NAMES = ("segment_violation", "segments_free", "corner_graph", "star")
+NAMES = ("segment_violation", "segments_free", "corner_scan", "star")
 
 #: The scalar helpers as plain Python (the numpy choice's scalar rule, and what numba compiles).
 _PYTHON_HELPERS: dict[str, Callable[..., Any]] = {
     "_snap": _snap, "_cell": _cell, "_point_touches_free": _point_touches_free,
     "_segment_free": _segment_free, "_not_tangent": _not_tangent,
-    "_pair_stage": _pair_stage, "_raster_blocked": _raster_blocked}
+    "_pair_stage": _pair_stage, "_axis_blocked": _axis_blocked, "_x_less": _x_less,
+    "_floor_x": _floor_x, "_ceil_x": _ceil_x}
 #: The numba loops, compiled (or loaded from the disk cache) once per process.
 _numba_loops: dict[str, Kernel] | None = None
 #: What the callers get: name -> loop, or ``None`` for the numpy reference; empty until decided.
@@ -392,7 +519,8 @@ def _jit_all(jit: Callable[[Callable[..., Any]], Any]) -> dict[str, Kernel]:
         g[helper] = jit(_PYTHON_HELPERS[helper])
     return {"segment_violation": jit(_segment_violation_loop),
             "segments_free": jit(_segments_free_loop),
-            "corner_graph": jit(_corner_graph_loop), "star": jit(_star_loop)}
+            "corner_scan": jit(_scan_loop),
+            "star": jit(_star_loop)}
 
 
 def _choose(use_numba: bool) -> None:
@@ -436,11 +564,10 @@ def segments_free() -> Kernel | None:
     return _get("segments_free")
 
 
-def corner_graph() -> Kernel | None:
-    """The compiled corner-pair loop of :func:`planharness.reference.visibility.build_graph`,
-    or ``None``. Called as ``(padded_uint8, corners, quadrant)``; see
-    :func:`_corner_graph_loop`."""
-    return _get("corner_graph")
+def corner_scan() -> Kernel | None:
+    """The compiled line-of-sight scan that builds the corner graph, or ``None``; see
+    :func:`_scan_loop` for its arguments."""
+    return _get("corner_scan")
 
 
 def star() -> Kernel | None:

@@ -6,27 +6,27 @@ occupied; pinch vertices are not bend points, the rule forbids passing them). So
 shortest path in the visibility graph over those corners, plus start and goal, with edges that the
 exact rule judges free (Lozano-Pérez & Wesley 1979).
 
-Building it tests corner pairs in three stages, cheapest first; each pair stops at the first that
-rejects it (:func:`planharness.kernels._pair_stage`):
+Which corner pairs reach the exact rule, cheapest test first:
 
 1. **Tangency** (the *reduced* or *tangent* visibility graph; Liu & Arimoto 1992, the sparse
    visibility graphs of Oh & Leong 2017): at a corner a shortest path only grazes the corner's
    occupied cell, so the line through an edge must not enter that cell on either side of the
    corner. Integer arithmetic on the edge's direction; it drops about three pairs in four.
-2. **Probes**: a point at 1/8 … 7/8 of the way lying strictly inside an occupied cell (by a margin
-   far beyond the rule's snapping) rejects the pair in O(1) instead of a walk across the map.
-3. **The cell raster**: the cells the segment enters, walked in integer arithmetic from one end
-   (corners are grid vertices); the first occupied one rejects it. This is rule 1 of the exact
-   rule alone, several times cheaper per cell than the rule's own walk, and it stops rooms'
-   thin walls, which probes step over.
-4. **The exact rule** (:mod:`planharness.maps.collision`) judges every pair left; only it keeps an
+2. **Rule 1 before the rule**: a pair whose segment enters an occupied cell's interior is
+   dropped. With numba, a line-of-sight scan from each corner (:func:`planharness.kernels.
+   _scan_loop`, in the spirit of Anya's interval projection) finds the corners it sees under
+   rule 1 without looking at the others, at a cost set by the area it sees, not by ``m``. In
+   numpy, the reference, probes (a point at 1/8 … 7/8 of the way strictly inside an occupied
+   cell) and then the cells each segment enters (:func:`raster_blocked_numpy`) do it pair by
+   pair. Axis-aligned pairs, which rule 1 cannot reject, are checked against prefix counts of
+   their line's shared edges and pinch vertices (:func:`line_tables`).
+3. **The exact rule** (:mod:`planharness.maps.collision`) judges every pair left; only it keeps an
    edge. So pruning never adds an edge, and tangency removes only edges no shortest path uses:
    ``prune=False`` builds the full graph (every pair, the exact rule alone) as the reference the
    tests compare shortest-path lengths with.
 
-With numba, one compiled loop runs the stages pair by pair (:func:`planharness.kernels.corner_graph`),
-with no ``(m², 2)`` index arrays; without it the same stages run in numpy over batches of pairs,
-with the same answers and the same counts.
+Both ways send the same pairs to the exact rule (the tests check it), so the graph and its count
+of exact tests do not depend on whether numba is installed.
 
 Graphs are cached per process (:func:`cached_graph`): every run gets its own fresh grid, so a cache
 on the grid object alone would rebuild the graph for every run on a map. The cache is keyed by the
@@ -73,9 +73,6 @@ class VisibilityGraph:
         Edge lengths in grid units.
     segment_tests : int
         Exact segment tests spent building it.
-    stage_counts : (5,) int
-        Corner pairs ending at each stage: not tangent, rejected by a probe, by the cell raster,
-        by the exact rule, kept (all zero but the last two for a ``prune=False`` graph).
     build_s : float
         Wall seconds its build took (corners, pairs, weights), where it was built.
     """
@@ -85,7 +82,6 @@ class VisibilityGraph:
     edges: IntArray
     weights: FloatArray
     segment_tests: int
-    stage_counts: IntArray
     build_s: float
 
     @property
@@ -106,8 +102,8 @@ def pair_stages_numpy(pad: np.ndarray, a: FloatArray, qa: IntArray, b: FloatArra
     qa, qb : (n, 2) int
         Quadrants of the ends (``(0, 0)``: a point with no tangency condition).
     raster : bool
-        Run the cell raster (:func:`raster_blocked_numpy`) before the exact rule; for pairs of
-        grid vertices only (corner pairs).
+        Reject by rule 1's cells (:func:`raster_blocked_numpy`) and, for axis-aligned pairs, by
+        :func:`line_tables` before the exact rule; for pairs of grid vertices only.
 
     Returns
     -------
@@ -140,7 +136,8 @@ def pair_stages_numpy(pad: np.ndarray, a: FloatArray, qa: IntArray, b: FloatArra
         stage[todo[hit]] = kernels.PROBED
         todo = todo[~hit]
     if raster and len(todo):
-        hit = raster_blocked_numpy(pad, a[todo].astype(np.int64), b[todo].astype(np.int64))
+        ai, bi = a[todo].astype(np.int64), b[todo].astype(np.int64)
+        hit = raster_blocked_numpy(pad, ai, bi) | axis_blocked_numpy(line_tables(pad), ai, bi)
         stage[todo[hit]] = kernels.RASTER
         todo = todo[~hit]
     if len(todo):
@@ -150,11 +147,12 @@ def pair_stages_numpy(pad: np.ndarray, a: FloatArray, qa: IntArray, b: FloatArra
 
 
 def raster_blocked_numpy(pad: np.ndarray, a: IntArray, b: IntArray) -> BoolArray:
-    """:func:`planharness.kernels._raster_blocked` over a batch: the numpy reference.
+    """Whether segments between grid vertices enter the open interior of an occupied cell.
 
-    The same cells, found without walking: the first and last cell, the cells on both sides of
-    every crossing of a grid line that is not a vertex, and the cells before and after every
-    vertex passed diagonally (each found in the pass over vertical lines). Integer arithmetic.
+    Rule 1 of the exact rule alone (axis-aligned segments, which enter no interior, are never
+    rejected), in integer arithmetic: the cells entered are the first and last cell, the cells on
+    both sides of every crossing of a grid line that is not a vertex, and the cells before and
+    after every vertex passed diagonally (found in the pass over vertical lines).
 
     Parameters
     ----------
@@ -208,6 +206,59 @@ def raster_blocked_numpy(pad: np.ndarray, a: IntArray, b: IntArray) -> BoolArray
     return out
 
 
+def line_tables(pad: np.ndarray) -> tuple[IntArray, IntArray, IntArray, IntArray]:
+    """Prefix counts along every grid line of what breaks rules 2 and 3 there.
+
+    Parameters
+    ----------
+    pad : (H+2, W+2) bool
+
+    Returns
+    -------
+    h_edges : (H+1, W+1) int64
+        ``h_edges[v, x]``: edges of horizontal line ``v`` left of ``x`` shared by two occupied
+        cells.
+    v_edges : (W+1, H+1) int64
+        The same for vertical line ``u``, below ``y``.
+    h_pinch : (H+1, W+2) int64
+        ``h_pinch[v, x]``: pinch vertices on line ``v`` left of ``x``.
+    v_pinch : (W+1, H+2) int64
+        ``v_pinch[u, y]``: pinch vertices on column line ``u`` below ``y``.
+    """
+    sw, se, nw, ne = pad[:-1, :-1], pad[:-1, 1:], pad[1:, :-1], pad[1:, 1:]  # around vertices
+    pinch = ((sw & ne & ~se & ~nw) | (se & nw & ~sw & ~ne)).astype(np.int64)  # (H+1, W+1)
+    h_shared = (pad[:-1, 1:-1] & pad[1:, 1:-1]).astype(np.int64)  # (H+1, W): below and above
+    v_shared = (pad[1:-1, :-1] & pad[1:-1, 1:]).T.astype(np.int64)  # (W+1, H): left and right
+
+    def prefix(x: np.ndarray) -> IntArray:
+        return np.ascontiguousarray(np.pad(np.cumsum(x, axis=1), ((0, 0), (1, 0))))
+
+    return prefix(h_shared), prefix(v_shared), prefix(pinch), prefix(pinch.T)
+
+
+def axis_blocked_numpy(tables: tuple[IntArray, ...], a: IntArray, b: IntArray) -> BoolArray:
+    """:func:`planharness.kernels._axis_blocked` over a batch (``False`` where not axis-aligned).
+
+    Parameters
+    ----------
+    tables : :func:`line_tables`
+    a, b : (n, 2) int
+        Segment ends, grid vertices.
+    """
+    h_edges, v_edges, h_pinch, v_pinch = tables
+    out = np.zeros(len(a), dtype=bool)
+    for axis, edges, pinch in ((1, h_edges, h_pinch), (0, v_edges, v_pinch)):
+        # axis 1: a horizontal segment (v fixed) runs along u; axis 0: vertical, along v.
+        along = 1 - axis
+        rows = np.flatnonzero((a[:, axis] == b[:, axis]) & (a[:, along] != b[:, along]))
+        line = a[rows, axis]
+        lo = np.minimum(a[rows, along], b[rows, along])
+        hi = np.maximum(a[rows, along], b[rows, along])
+        out[rows] = ((edges[line, hi] > edges[line, lo])
+                     | (pinch[line, hi] > pinch[line, lo + 1]))
+    return out
+
+
 def build_graph(grid: OccupancyGrid, prune: bool = True) -> VisibilityGraph:
     """Build the corner graph of ``grid`` (no cache).
 
@@ -218,15 +269,18 @@ def build_graph(grid: OccupancyGrid, prune: bool = True) -> VisibilityGraph:
     corners, quadrant = convex_corners(grid)
     pad = grid.padded()
     m = len(corners)
-    counts = np.zeros(5, dtype=np.int64)
-    kernel = kernels.corner_graph() if prune else None
+    kernel = kernels.corner_scan() if prune else None
     if kernel is not None:
-        edges, counts = kernel(np.ascontiguousarray(pad).view(np.uint8),
-                               corners.astype(np.int64), quadrant.astype(np.int64))
+        ci = corners.astype(np.int64)
+        edges, tests = kernel(np.ascontiguousarray(pad).view(np.uint8), ci,
+                              quadrant.astype(np.int64), *scan_tables(pad, ci),
+                              line_tables(pad))
         edges = np.asarray(edges, dtype=np.intp).reshape(-1, 2)
+        edges = edges[np.lexsort((edges[:, 1], edges[:, 0]))]
     else:
         ii, jj = np.triu_indices(m, k=1)
         kept: list[IntArray] = [np.zeros(0, np.intp)]
+        tests = 0
         for lo in range(0, len(ii), PAIR_BATCH):
             i, j = ii[lo:lo + PAIR_BATCH], jj[lo:lo + PAIR_BATCH]
             if prune:
@@ -235,16 +289,40 @@ def build_graph(grid: OccupancyGrid, prune: bool = True) -> VisibilityGraph:
             else:
                 free = segments_free_uv(pad, corners[i], corners[j])
                 stage = np.where(free, kernels.KEPT, kernels.BLOCKED).astype(np.int8)
-            counts += np.bincount(stage, minlength=5)
+            tests += int(np.count_nonzero(stage >= kernels.BLOCKED))
             kept.append(lo + np.flatnonzero(stage == kernels.KEPT))
         flat = np.concatenate(kept)
         edges = np.stack([ii[flat], jj[flat]], axis=1).astype(np.intp)
     weights = np.hypot(*(corners[edges[:, 0]] - corners[edges[:, 1]]).T)
-    for array in (corners, quadrant, edges, weights, counts):
+    for array in (corners, quadrant, edges, weights):
         array.setflags(write=False)  # shared by every run in the process that hits the cache
-    tests = int(counts[kernels.BLOCKED] + counts[kernels.KEPT])
-    return VisibilityGraph(corners, quadrant, edges, weights, tests, counts,
+    return VisibilityGraph(corners, quadrant, edges, weights, int(tests),
                            time.perf_counter() - t0)
+
+
+def scan_tables(pad: np.ndarray, corners: IntArray) -> tuple[IntArray, ...]:
+    """The arguments of :func:`planharness.kernels._scan_loop` after ``pad``: corners by line
+    and by column, and each row's runs of occupied cells (the ring's included), as CSR tables.
+
+    Parameters
+    ----------
+    pad : (H+2, W+2) bool
+    corners : (m, 2) int
+        Convex corners in grid units, with their quadrants computed by the caller.
+    """
+    height, width = pad.shape[0] - 2, pad.shape[1] - 2
+    u, v = corners[:, 0], corners[:, 1]
+    line_order = np.lexsort((u, v)).astype(np.int64)
+    line_ptr = np.searchsorted(v[line_order], np.arange(height + 2)).astype(np.int64)
+    col_order = np.lexsort((v, u)).astype(np.int64)
+    col_ptr = np.searchsorted(u[col_order], np.arange(width + 2)).astype(np.int64)
+    rows = pad[1:-1].astype(np.int8)  # row r of the map, columns -1 … W (the ring at both ends)
+    step = np.diff(rows, axis=1, prepend=0, append=0)
+    r_lo, c_lo = np.nonzero(step == 1)  # run starts and (exclusive) ends, row by row, sorted
+    _, c_hi = np.nonzero(step == -1)
+    run_ptr = np.searchsorted(r_lo, np.arange(height + 1)).astype(np.int64)
+    return (line_ptr, line_order, run_ptr, (c_lo - 1).astype(np.int64),
+            (c_hi - 1).astype(np.int64), col_ptr, col_order)
 
 
 _graphs: OrderedDict[str, VisibilityGraph] = OrderedDict()
