@@ -267,9 +267,9 @@ def _axis_blocked(tables: Any, u0: int, v0: int, u1: int, v1: int) -> bool:
     h_edges, v_edges, h_pinch, v_pinch = tables
     if v0 == v1:
         a, b = min(u0, u1), max(u0, u1)
-        return h_edges[v0, b] > h_edges[v0, a] or h_pinch[v0, b] > h_pinch[v0, a + 1]
+        return bool(h_edges[v0, b] > h_edges[v0, a] or h_pinch[v0, b] > h_pinch[v0, a + 1])
     a, b = min(v0, v1), max(v0, v1)
-    return v_edges[u0, b] > v_edges[u0, a] or v_pinch[u0, b] > v_pinch[u0, a + 1]
+    return bool(v_edges[u0, b] > v_edges[u0, a] or v_pinch[u0, b] > v_pinch[u0, a + 1])
 
 
 # The scan: from each corner, the rays of the upper half-plane that enter no occupied cell, swept

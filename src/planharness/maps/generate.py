@@ -53,7 +53,7 @@ def random_blocks(size: int, seed: int, density: float = 0.2,
         n = max(1, int((target - filled) / ((lo + hi) ** 2 / 4)))
         ij = rng.integers(0, size, (n, 2))
         hw = rng.integers(lo, hi + 1, (n, 2))
-        for (i, j), (h, w) in zip(ij, hw):
+        for (i, j), (h, w) in zip(ij, hw, strict=True):
             occ[i:i + h, j:j + w] = True
         filled = int(occ.sum())
     occ[:2, :2] = occ[-2:, -2:] = False
@@ -91,7 +91,7 @@ def rooms(size: int, seed: int, room: int | None = None, door: int | None = None
     starts = np.concatenate([[0], walls + 1])
     ends = np.concatenate([walls, [size]])
     for w in walls:  # a door in each wall piece between two rooms, on both axes
-        for lo, hi in zip(starts, ends):
+        for lo, hi in zip(starts, ends, strict=True):
             if hi - lo >= width:
                 at = lo + int(rng.integers(0, hi - lo - width + 1))
                 occ[w, at:at + width] = False

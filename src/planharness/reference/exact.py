@@ -18,8 +18,8 @@ from scipy.sparse import csgraph
 
 from planharness import kernels
 from planharness._typing import FloatArray
-from planharness.maps.corners import convex_corners_world as convex_corners_world
 from planharness.maps.collision import segments_free_uv
+from planharness.maps.corners import convex_corners_world as convex_corners_world
 from planharness.maps.grid import OccupancyGrid, snap_to_lines
 from planharness.planning.budget import Budget
 from planharness.planning.global_planner import ConvergenceHistory, PlanResult
@@ -45,14 +45,26 @@ def shortest_path(grid: OccupancyGrid, start: FloatArray, goal: FloatArray
     segment_tests : int
         Exact tests spent on this query (the cached corner graph's are not counted again).
     """
-    graph = visibility_graph(grid)
+    return query_graph(grid, visibility_graph(grid), start, goal)
+
+
+def query_graph(grid: OccupancyGrid, graph: VisibilityGraph, start: FloatArray,
+                goal: FloatArray, prune: bool = True) -> tuple[FloatArray | None, float, int]:
+    """:func:`shortest_path` on a given corner graph. ``prune=False`` tests the start's and
+    goal's edges to every corner with the exact rule alone (with a ``prune=False`` graph: the
+    full visibility graph's answer, the tests' reference)."""
     m = len(graph.corners)
     s_raw = grid.to_grid_units(np.asarray(start, dtype=float))
     g_raw = grid.to_grid_units(np.asarray(goal, dtype=float))
     # The rule judges snapped points; tangency must see the same ones.
     s, g = snap_to_lines(s_raw), snap_to_lines(g_raw)
     ends = np.stack([s, g])
-    stages = np.stack([star_stages(grid, graph, s), star_stages(grid, graph, g)])
+    if prune:
+        stages = np.stack([star_stages(grid, graph, s), star_stages(grid, graph, g)])
+    else:
+        stages = np.stack([np.where(segments_free_uv(grid.padded(), np.broadcast_to(p, (m, 2)),
+                                                     graph.corners), kernels.KEPT,
+                                    kernels.BLOCKED) for p in (s, g)])
     direct = bool(segments_free_uv(grid.padded(), s[None], g[None])[0])
     tests = int(np.isin(stages, (kernels.BLOCKED, kernels.KEPT)).sum()) + 1
     e_idx, c_idx = np.nonzero(stages == kernels.KEPT)
@@ -88,7 +100,16 @@ class ExactConfig:
 
 
 class Exact:
-    """The optimality reference: every report gives lengths as a ratio to this planner's."""
+    """The optimality reference: every report gives lengths as a ratio to this planner's.
+
+    Its corner graph comes from the per-process cache when this process already built it for a
+    grid of the same content (:func:`planharness.reference.visibility.cached_graph`); the run's
+    planning time is then a warm query. ``extra`` says which: ``graph_cached`` (1: the graph was
+    built before this run, 0: in it) and ``graph_build_s`` (what the build took where it ran),
+    so ``planning_time_s + graph_build_s`` is a warm run's cold cost (docs/global-planners.md,
+    "The exact reference's cost"). ``n_evaluations`` counts the cold query's exact tests
+    either way.
+    """
 
     id: ClassVar[str] = "exact"
     specs: ClassVar[PlannerSpecs] = PlannerSpecs(kind="global", exact=True, stochastic=False)

@@ -91,7 +91,7 @@ class VisibilityGraph:
 
 
 def pair_stages_numpy(pad: np.ndarray, a: FloatArray, qa: IntArray, b: FloatArray,
-                      qb: IntArray, raster: bool = False) -> IntArray:
+                      qb: IntArray, raster: bool = False) -> np.ndarray:
     """:func:`planharness.kernels._pair_stage` over a batch: the numpy reference.
 
     Parameters
@@ -199,7 +199,7 @@ def raster_blocked_numpy(pad: np.ndarray, a: IntArray, b: IntArray) -> BoolArray
                     cells.append((line[vx] - (s[seg[vx], 0] * sgn > 0),
                                   w[vx] - (s[seg[vx], 1] * sgn > 0)))
             owners = [seg[side], seg[side]] + ([seg[~side]] * 2 if axis == 0 else [])
-            for (along, across), owner in zip(cells, owners):
+            for (along, across), owner in zip(cells, owners, strict=True):
                 u, v = (along, across) if axis == 0 else (across, along)
                 out[owner[pad[v + 1, u + 1]]] = True
         todo = todo[~out[todo]]
@@ -362,7 +362,7 @@ def clear_cache() -> None:
     _graphs.clear()
 
 
-def star_stages(grid: OccupancyGrid, graph: VisibilityGraph, point: FloatArray) -> IntArray:
+def star_stages(grid: OccupancyGrid, graph: VisibilityGraph, point: FloatArray) -> np.ndarray:
     """``(m,)`` int8: each corner's :func:`~planharness.kernels._pair_stage` from one snapped point
     (grid units), tangent at the corner only (a start or goal is no bend point)."""
     pad = grid.padded()
