@@ -25,6 +25,7 @@ run``) loads them rather than compiling them again.
 
 from __future__ import annotations
 
+import heapq
 import math
 import os
 from collections.abc import Callable
@@ -477,8 +478,72 @@ def _star_loop(pad: Any, u: float, v: float, corners: Any, quadrant: Any) -> Any
     return out
 
 
+# -- the exact reference's query ----------------------------------------------------------------
+def _graph_astar_loop(indptr: Any, indices: Any, data: Any, corners: Any, gu: float, gv: float,
+                      from_s: Any, w_s: Any, goal_w: Any) -> Any:
+    """A* from the start to the goal over the corner graph, Euclidean heuristic, with reopening.
+
+    Parameters
+    ----------
+    indptr, indices, data : (m+1,) int, (nnz,) int, (nnz,) float
+        CSR arrays of the symmetric corner adjacency.
+    corners : (m, 2) float
+    gu, gv : float
+        The goal in grid units.
+    from_s, w_s : (k,) int64, (k,) float
+        Corners the start sees and the edges' lengths.
+    goal_w : (m,) float
+        Length of each corner's edge to the goal, ``inf`` where it has none.
+
+    Returns
+    -------
+    length : float
+        ``inf`` if the goal is unreachable.
+    last : int
+        The corner before the goal (``-1`` if unreachable).
+    pred : (m,) int64
+        Each settled corner's predecessor (``-1``: the start).
+
+    Runs compiled and as plain Python (:func:`graph_astar`) with the same operations in the same
+    order (``sqrt`` of a sum of squares, ``heapq`` on ``(f, corner)`` tuples), so both return the
+    same path. The heuristic is a straight line, never longer than any path, and a corner is
+    reopened if a shorter way to it turns up, so the result is the optimum.
+    """
+    m = corners.shape[0]
+    g = np.full(m, np.inf)
+    pred = np.full(m, -1, dtype=np.int64)
+    heap: list[tuple[float, Any]] = [(0.0, np.int64(-1))]
+    heap.pop()  # a typed, empty heap
+    for k in range(from_s.shape[0]):
+        c = np.int64(from_s[k])
+        if w_s[k] < g[c]:
+            g[c] = w_s[k]
+            du, dv = corners[c, 0] - gu, corners[c, 1] - gv
+            heapq.heappush(heap, (g[c] + math.sqrt(du * du + dv * dv), c))
+    best: float = np.inf
+    last: Any = -1
+    while len(heap) > 0:
+        f, c = heapq.heappop(heap)
+        if f >= best:
+            break
+        du, dv = corners[c, 0] - gu, corners[c, 1] - gv
+        if f > g[c] + math.sqrt(du * du + dv * dv):
+            continue  # a stale entry: c was pushed again with a shorter way
+        if g[c] + goal_w[c] < best:
+            best, last = g[c] + goal_w[c], c
+        for k in range(indptr[c], indptr[c + 1]):
+            n = np.int64(indices[k])
+            through = g[c] + data[k]
+            if through < g[n]:
+                g[n] = through
+                pred[n] = c
+                du, dv = corners[n, 0] - gu, corners[n, 1] - gv
+                heapq.heappush(heap, (through + math.sqrt(du * du + dv * dv), n))
+    return best, last, pred
+
+
 # -- compilation and choice ---------------------------------------------------------------------
-NAMES = ("segment_violation", "segments_free", "corner_scan", "star")
+NAMES = ("segment_violation", "segments_free", "corner_scan", "star", "graph_astar")
 
 #: The scalar helpers as plain Python (the numpy choice's scalar rule, and what numba compiles).
 _PYTHON_HELPERS: dict[str, Callable[..., Any]] = {
@@ -519,7 +584,7 @@ def _jit_all(jit: Callable[[Callable[..., Any]], Any]) -> dict[str, Kernel]:
         g[helper] = jit(_PYTHON_HELPERS[helper])
     return {"segment_violation": jit(_segment_violation_loop),
             "segments_free": jit(_segments_free_loop),
-            "corner_scan": jit(_scan_loop),
+            "corner_scan": jit(_scan_loop), "graph_astar": jit(_graph_astar_loop),
             "star": jit(_star_loop)}
 
 
@@ -574,6 +639,13 @@ def star() -> Kernel | None:
     """The compiled start/goal-to-corners loop, or ``None``. Called as ``(padded_uint8, u, v,
     corners, quadrant)``; see :func:`_star_loop`."""
     return _get("star")
+
+
+def graph_astar() -> Callable[..., Any]:
+    """The exact reference's A* over its corner graph (:func:`_graph_astar_loop`): compiled when
+    :func:`compiled`, else the same function as plain Python (the reference; same answers)."""
+    loop = _get("graph_astar")
+    return _graph_astar_loop if loop is None else loop
 
 
 def scalar_rule() -> tuple[Callable[[float], float], Callable[..., bool], Callable[..., bool]]:

@@ -3,7 +3,8 @@
 It is a shortest path in the visibility graph over the grid's convex corners plus start and goal
 (:mod:`planharness.reference.visibility`, which builds the corner graph with its pruning and
 caches it per process). A query adds only the start's and goal's edges, tangent at the corner
-they reach and judged by the exact rule, then runs scipy's Dijkstra.
+they reach and judged by the exact rule, then runs A* over the graph with the straight-line
+heuristic (:func:`planharness.kernels.graph_astar`); a free straight line needs no graph.
 """
 
 from __future__ import annotations
@@ -13,8 +14,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
 
 from planharness import kernels
 from planharness._typing import FloatArray
@@ -58,40 +57,43 @@ def query_graph(grid: OccupancyGrid, graph: VisibilityGraph, start: FloatArray,
     g_raw = grid.to_grid_units(np.asarray(goal, dtype=float))
     # The rule judges snapped points; tangency must see the same ones.
     s, g = snap_to_lines(s_raw), snap_to_lines(g_raw)
-    ends = np.stack([s, g])
+    pad = grid.padded()
+    if bool(segments_free_uv(pad, s[None], g[None])[0]):  # a free straight line is the optimum
+        return (*_world_path(grid, np.stack([s_raw, g_raw])), 1)
     if prune:
         stages = np.stack([star_stages(grid, graph, s), star_stages(grid, graph, g)])
     else:
-        stages = np.stack([np.where(segments_free_uv(grid.padded(), np.broadcast_to(p, (m, 2)),
+        stages = np.stack([np.where(segments_free_uv(pad, np.broadcast_to(p, (m, 2)),
                                                      graph.corners), kernels.KEPT,
                                     kernels.BLOCKED) for p in (s, g)])
-    direct = bool(segments_free_uv(grid.padded(), s[None], g[None])[0])
     tests = int(np.isin(stages, (kernels.BLOCKED, kernels.KEPT)).sum()) + 1
-    e_idx, c_idx = np.nonzero(stages == kernels.KEPT)
-    src, dst = m + e_idx, c_idx
-    a, b = ends[e_idx], graph.corners[c_idx]
-    if direct:
-        src, dst = np.append(src, m), np.append(dst, m + 1)
-        a, b = np.vstack([a, s]), np.vstack([b, g])
-    w = np.hypot(*(a - b).T)
-    rows = np.concatenate([graph.edges[:, 0], src])
-    cols = np.concatenate([graph.edges[:, 1], dst])
-    weights = np.concatenate([graph.weights, w])
-    # Zero-length edges (start on a corner) would vanish in a sparse matrix: keep them positive.
-    weights = np.maximum(weights, 1e-12)
-    matrix = sparse.coo_matrix((weights, (rows, cols)), shape=(m + 2, m + 2)).tocsr()
-    dist, pred = csgraph.dijkstra(matrix, directed=False, indices=m, return_predecessors=True)
-    if not np.isfinite(dist[m + 1]):
+    from_s = np.flatnonzero(stages[0] == kernels.KEPT)
+    to_g = np.flatnonzero(stages[1] == kernels.KEPT)
+    if len(from_s) == 0 or len(to_g) == 0:
         return None, float("inf"), tests
-    order = [m + 1]
-    while order[-1] != m:
+    # A* from the start over the cached corner graph, the goal reached through the corners it
+    # sees: nothing of the graph is rebuilt per query, and A* stops once the goal is settled
+    # (scipy's Dijkstra, which settles every corner, took most of a warm query).
+    w_s = np.hypot(*(graph.corners[from_s] - s).T)
+    goal_w = np.full(m, np.inf)
+    goal_w[to_g] = np.hypot(*(graph.corners[to_g] - g).T)
+    adjacency = graph.adjacency
+    _, last, pred = kernels.graph_astar()(
+        adjacency.indptr, adjacency.indices, adjacency.data,
+        graph.corners, float(g[0]), float(g[1]), from_s.astype(np.int64), w_s, goal_w)
+    if last < 0:
+        return None, float("inf"), tests
+    order = [int(last)]
+    while pred[order[-1]] >= 0:
         order.append(int(pred[order[-1]]))
     order.reverse()
-    nodes = np.vstack([graph.corners, ends])[order]
-    nodes[0], nodes[-1] = s_raw, g_raw
+    return (*_world_path(grid, np.vstack([s_raw, graph.corners[order], g_raw])), tests)
+
+
+def _world_path(grid: OccupancyGrid, nodes: FloatArray) -> tuple[FloatArray, float]:
+    """Grid-unit nodes ``(k, 2)`` as a path in metres without repeated nodes, and its length."""
     path = drop_repeated_nodes(grid.to_world(nodes))
-    length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
-    return path, length, tests
+    return path, float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
 
 
 @dataclass(frozen=True, slots=True)

@@ -41,6 +41,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import sparse
 
 from planharness import kernels
 from planharness._typing import BoolArray, FloatArray, IntArray
@@ -74,7 +75,10 @@ class VisibilityGraph:
     segment_tests : int
         Exact segment tests spent building it.
     build_s : float
-        Wall seconds its build took (corners, pairs, weights), where it was built.
+        Wall seconds its build took (corners, pairs, weights, adjacency), where it was built.
+    adjacency : (m, m) scipy.sparse.csr_matrix
+        Both directions of every edge, weights at least 1e-12 (a sparse matrix drops zeros), for
+        Dijkstra; a query appends the start's row to it.
     """
 
     corners: FloatArray
@@ -83,11 +87,13 @@ class VisibilityGraph:
     weights: FloatArray
     segment_tests: int
     build_s: float
+    adjacency: sparse.csr_matrix
 
     @property
     def nbytes(self) -> int:
         return int(self.corners.nbytes + self.quadrant.nbytes + self.edges.nbytes
-                   + self.weights.nbytes)
+                   + self.weights.nbytes + self.adjacency.data.nbytes
+                   + self.adjacency.indices.nbytes + self.adjacency.indptr.nbytes)
 
 
 def pair_stages_numpy(pad: np.ndarray, a: FloatArray, qa: IntArray, b: FloatArray,
@@ -294,10 +300,14 @@ def build_graph(grid: OccupancyGrid, prune: bool = True) -> VisibilityGraph:
         flat = np.concatenate(kept)
         edges = np.stack([ii[flat], jj[flat]], axis=1).astype(np.intp)
     weights = np.hypot(*(corners[edges[:, 0]] - corners[edges[:, 1]]).T)
-    for array in (corners, quadrant, edges, weights):
+    both = np.concatenate([edges, edges[:, ::-1]])
+    adjacency = sparse.coo_matrix((np.maximum(np.concatenate([weights, weights]), 1e-12),
+                                   (both[:, 0], both[:, 1])), shape=(m, m)).tocsr()
+    for array in (corners, quadrant, edges, weights, adjacency.data, adjacency.indices,
+                  adjacency.indptr):
         array.setflags(write=False)  # shared by every run in the process that hits the cache
     return VisibilityGraph(corners, quadrant, edges, weights, int(tests),
-                           time.perf_counter() - t0)
+                           time.perf_counter() - t0, adjacency)
 
 
 def scan_tables(pad: np.ndarray, corners: IntArray) -> tuple[IntArray, ...]:

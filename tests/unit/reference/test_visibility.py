@@ -16,6 +16,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy import sparse
+from scipy.sparse import csgraph
 
 from planharness import kernels
 from planharness.maps import OccupancyGrid, load_map, read_scen, segments_free
@@ -60,6 +62,22 @@ def lengths(grid: OccupancyGrid, graph: vis.VisibilityGraph, pts: np.ndarray,
     return [query_graph(grid, graph, a, b, prune=prune)[1] for a, b in itertools.pairwise(pts)]
 
 
+def dijkstra_length(grid: OccupancyGrid, full: vis.VisibilityGraph, a: np.ndarray,
+                    b: np.ndarray) -> float:
+    """The full graph's answer by scipy's Dijkstra, nothing of the planner's query code used
+    (resolution 1, origin 0: grid units are metres)."""
+    m = len(full.corners)
+    nodes = np.vstack([full.corners, a, b])
+    i, j = np.triu_indices(m + 2, k=1)
+    new = j >= m  # the pairs with the start or the goal
+    free = segments_free_uv(grid.padded(), nodes[i[new]], nodes[j[new]])
+    rows = np.concatenate([full.edges[:, 0], i[new][free]])
+    cols = np.concatenate([full.edges[:, 1], j[new][free]])
+    w = np.maximum(np.hypot(*(nodes[rows] - nodes[cols]).T), 1e-12)
+    matrix = sparse.coo_matrix((w, (rows, cols)), shape=(m + 2, m + 2)).tocsr()
+    return float(csgraph.dijkstra(matrix, directed=False, indices=m)[m + 1])
+
+
 @settings(max_examples=60, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), height=st.integers(1, 14), width=st.integers(1, 14),
        density=st.floats(0.05, 0.6))
@@ -72,9 +90,9 @@ def test_pruned_graph_keeps_every_shortest_path_length(seed: int, height: int, w
     full = vis.build_graph(grid, prune=False)
     pruned = vis.build_graph(grid)
     assert set(map(tuple, pruned.edges)) <= set(map(tuple, full.edges))
-    want = lengths(grid, full, pts, prune=False)
-    got = lengths(grid, pruned, pts, prune=True)
-    np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+    want = [dijkstra_length(grid, full, a, b) for a, b in itertools.pairwise(pts)]
+    np.testing.assert_allclose(lengths(grid, full, pts, prune=False), want, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(lengths(grid, pruned, pts, prune=True), want, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("name", SMALL_MOVINGAI)
@@ -102,6 +120,27 @@ def test_numba_scan_sends_the_numpy_stages_pairs_to_the_rule(seed: int, height: 
         ref = vis.build_graph(grid)
     np.testing.assert_array_equal(fast.edges, ref.edges)
     assert fast.segment_tests == ref.segment_tests
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), height=st.integers(2, 16), width=st.integers(2, 16),
+       density=st.floats(0.05, 0.5))
+def test_compiled_and_python_queries_return_the_same_path(seed: int, height: int, width: int,
+                                                         density: float) -> None:
+    pytest.importorskip("numba")
+    grid = random_grid(seed, height, width, density)
+    pts = free_points(grid, 6, seed)
+    graph = vis.build_graph(grid)
+    for a, b in itertools.pairwise(pts):
+        with choice(True):
+            fast = query_graph(grid, graph, a, b)
+        with choice(False):
+            ref = query_graph(grid, graph, a, b)
+        assert fast[1:] == ref[1:]
+        if fast[0] is None or ref[0] is None:
+            assert fast[0] is None and ref[0] is None
+        else:
+            np.testing.assert_array_equal(fast[0], ref[0])
 
 
 @pytest.mark.parametrize("name", [*SMALL_MOVINGAI, "movingai/maze-128-128-10"])
