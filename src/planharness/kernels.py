@@ -8,6 +8,10 @@
 - :func:`segments_free`: the exact collision rule (:mod:`planharness.maps.collision`). The
   repairs, the archive, pruning and polishing call it hundreds of times per plan on one to a few
   dozen segments, where numpy's fixed cost (about 150 µs a call) is everything.
+- :func:`corner_scan`, :func:`star` and :func:`graph_astar`: the exact reference's corner graph
+  (a line-of-sight scan from each corner), its start and goal edges, and its A* query
+  (:mod:`planharness.reference.visibility`). The scan's reference is the numpy stages there,
+  which send the same pairs to the exact rule; the A* runs as plain Python without numba.
 
 numba is optional (``pip install "planharness[fast]"``; ``make`` installs it). Without it, or
 with ``PLANHARNESS_NUMBA=0`` in the environment, both functions return ``None`` and the callers
