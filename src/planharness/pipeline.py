@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from planharness.maps.grid import OccupancyGrid
+from planharness.maps.inflate import inflate
 from planharness.metrics.episode import episode_metrics
 from planharness.planning.budget import Budget
 from planharness.planning.query import PlanningQuery
@@ -42,6 +44,27 @@ class PipelineOutcome:
         return {**self.metrics, "global": g}
 
 
+def planning_grid(scenario: Scenario) -> OccupancyGrid:
+    """The map a pipeline's global planner plans on: the scenario's, inflated by the robot's
+    radius (``"center"`` inflation, the usual costmap choice), so a disc robot's global path
+    keeps the disc off the walls instead of touching corners as a point robot's would.
+
+    On the paper's 1 m cells a 0.2 m robot inflates no cell (every cell centre is 0.5 m from
+    the cell's edges), so the paper's figures are unchanged; on a ROS map of 0.05 m cells it
+    occupies four cells around every wall. If the inflation would swallow the start or the
+    goal (a robot placed within its radius of a wall), the scenario's own map is used: the
+    run is not refused for where the user put the robot.
+    """
+    radius = scenario.robot.radius
+    if radius <= 0:
+        return scenario.grid
+    inflated = inflate(scenario.grid, radius, mode="center")
+    ends = np.stack([scenario.start, scenario.goal])
+    if not bool(inflated.point_free(ends).all()):
+        return scenario.grid
+    return inflated
+
+
 def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, seed: int,
                  *, global_id: str, local_id: str, budget: Budget | None = None,
                  postprocess: tuple[str, ...] = ("prune",), repetition: int = 0,
@@ -49,9 +72,11 @@ def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, se
     """Plan globally, then drive the robot with the local planner through this seed's obstacles.
 
     ``trusted`` is the harness's own copy of the scenario, which the planners never see: the
-    global plan is checked against it (default: ``scenario``).
+    global plan is checked against it (default: ``scenario``). The global planner plans on
+    :func:`planning_grid` (the map inflated by the robot's radius).
     """
-    query = PlanningQuery(scenario.grid, scenario.start, scenario.goal, scenario.robot.radius)
+    query = PlanningQuery(planning_grid(scenario), scenario.start, scenario.goal,
+                          scenario.robot.radius)
     check = None if trusted is None else PlanningQuery(trusted.grid, trusted.start, trusted.goal,
                                                        trusted.robot.radius)
     if budget is None:
@@ -64,5 +89,6 @@ def run_pipeline(scenario: Scenario, global_planner: Any, local_planner: Any, se
         return PipelineOutcome(plan, None, metrics)
     obstacles = scenario.realise(environment_rng(seed, scenario.id, repetition), plan.path)
     episode = run_episode(scenario, local_planner, plan.path, obstacles,
-                          planner_rng(seed, local_id, repetition))
+                          planner_rng(seed, local_id, repetition),
+                          environment_rng(seed, scenario.id + "/world", repetition))
     return PipelineOutcome(plan, episode, episode_metrics(episode), obstacles)

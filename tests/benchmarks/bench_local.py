@@ -106,3 +106,26 @@ def test_control_step_20x20_three_discs(benchmark: Any, local_id: str) -> None:
                       obstacle_radii=np.full(3, 0.5))
     planner.compute_command(obs)  # builds the clearance lattice once
     benchmark(planner.compute_command, obs)
+
+
+def _ten_disc_observation(scenario: Any) -> Observation:
+    """The robot 5 m into the paper's dynamic-multi map, ten discs within 4 m of it, moving."""
+    rng = np.random.default_rng(1)
+    return Observation(time_s=5.0, pose=np.array([5.0, 4.5, 0.6]), velocity=np.array([1.0, 0.1]),
+                       grid=scenario.grid, goal=scenario.goal,
+                       obstacle_positions=np.array([5.0, 4.5]) + rng.uniform(-4, 4, (10, 2)),
+                       obstacle_velocities=rng.uniform(-0.5, 0.5, (10, 2)),
+                       obstacle_radii=np.full(10, 0.5))
+
+
+def test_mppi_control_step_1000_samples_30_steps_ten_discs(benchmark: Any) -> None:
+    """One MPPI step at its defaults (1,000 samples × 30 steps) against ten moving discs; the
+    issue's figure is a median of at most 2 ms on one core (docs/simulation.md, MPPI)."""
+    scenario = load_scenario("paper/dynamic-multi")
+    path, _, _ = shortest_path(scenario.grid, scenario.start, scenario.goal)
+    planner = REGISTRY.planner("mppi")()
+    assert (planner.config.samples, planner.config.horizon_steps) == (1000, 30)
+    planner.reset(path, scenario.robot.radius, np.random.default_rng(0))
+    obs = _ten_disc_observation(scenario)
+    planner.compute_command(obs)  # the clearance lattice, the noise bank, numba's cache
+    benchmark(planner.compute_command, obs)

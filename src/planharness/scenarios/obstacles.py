@@ -1,4 +1,6 @@
-"""Moving obstacles: discs with constant velocity, optionally patrolling or bouncing off walls.
+"""Moving obstacles: discs with constant velocity, optionally patrolling or bouncing off walls,
+walking from random waypoint to random waypoint, or pedestrians of a social-force crowd
+(:mod:`planharness.scenarios.crowd`) that react to one another and to the robot.
 
 Choice (docs/simulation.md, lesson 7): by default discs **pass through static cells**, as the paper's
 do; ``pass_through_cells = false`` makes them bounce off occupied cells as off the map border.
@@ -12,10 +14,37 @@ from typing import Literal
 import numpy as np
 
 from planharness._typing import FloatArray
-from planharness.maps.clearance import clearance
+from planharness.maps.clearance import clearance, distance_field
 from planharness.maps.grid import OccupancyGrid
+from planharness.scenarios.crowd import SocialForce, social_accelerations
 
-Mode = Literal["constant", "patrol", "bounce"]
+Mode = Literal["constant", "patrol", "bounce", "waypoint", "crowd"]
+#: Modes that walk towards a target and draw a new one on arrival.
+WALKING = ("waypoint", "crowd")
+
+
+def random_free_points(grid: OccupancyGrid, n: int, radius: float, rng: np.random.Generator,
+                       avoid: FloatArray | None = None, min_distance: float = 0.0) -> FloatArray:
+    """``(n, 2)`` points drawn uniformly over the cells whose centre has at least ``radius``
+    metres of clearance (a random point within ``0.4`` cell of that centre), optionally at
+    least ``min_distance`` from every point of ``avoid (k, 2)``.
+
+    Raises
+    ------
+    ValueError
+        When no cell qualifies.
+    """
+    field = distance_field(grid) - 0.5 * grid.resolution
+    rows, cols = np.nonzero(field >= radius + 0.4 * grid.resolution)
+    centres = grid.cell_center(rows, cols) if len(rows) else np.zeros((0, 2))
+    if avoid is not None and len(centres) and min_distance > 0:
+        d = np.linalg.norm(centres[:, None, :] - np.asarray(avoid)[None], axis=-1).min(axis=1)
+        centres = centres[d >= min_distance]
+    if not len(centres):
+        raise ValueError(f"no free cell with {radius:g} m of clearance"
+                         + (f" {min_distance:g} m from the start and goal" if min_distance else ""))
+    pick = centres[rng.integers(0, len(centres), n)]
+    return np.asarray(pick + rng.uniform(-0.4, 0.4, (n, 2)) * grid.resolution, dtype=float)
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,7 +53,10 @@ class MovingObstacle:
 
     Modes: ``constant`` moves for ever at ``velocity``; ``patrol`` goes back and forth between
     ``position`` and ``to`` at the speed of ``velocity``; ``bounce`` reflects off the map border
-    (and off occupied cells when they do not pass through).
+    (and off occupied cells when they do not pass through); ``waypoint`` walks straight to
+    ``to`` at ``speed`` and then to a new random free point, never aiming at the robot;
+    ``crowd`` walks to ``to`` as a social-force pedestrian (desired speed ``speed``), then
+    to a new random free point.
     """
 
     position: tuple[float, float]
@@ -32,42 +64,80 @@ class MovingObstacle:
     radius: float = 0.5
     mode: Mode = "constant"
     to: tuple[float, float] | None = None
+    speed: float = 0.0
 
     def __post_init__(self) -> None:
         if self.radius <= 0:
             raise ValueError(f"obstacle radius must be > 0, got {self.radius}")
-        if self.mode == "patrol" and self.to is None:
-            raise ValueError("a patrolling obstacle needs 'to'")
+        if self.mode in ("patrol", *WALKING) and self.to is None:
+            raise ValueError(f"a {self.mode} obstacle needs 'to'")
+        if self.mode in WALKING and self.speed <= 0:
+            raise ValueError(f"a {self.mode} obstacle needs a speed > 0")
 
 
 @dataclass(slots=True)
 class ObstacleField:
-    """The state of every moving disc, advanced step by step (deterministic).
+    """The state of every moving disc, advanced step by step (deterministic for a given ``rng``).
+
+    ``rng`` draws the walking obstacles' next targets (the environment's stream, so every
+    planner meets the same walkers while they do not react to it); ``social`` is the crowd's
+    model.
 
     Attributes
     ----------
     positions, velocities : (m, 2) float
     radii : (m,) float
+    targets : (m, 2) float
+        The walking obstacles' current targets (others: their ``to`` or their position).
     """
 
     obstacles: tuple[MovingObstacle, ...]
     grid: OccupancyGrid
     pass_through_cells: bool = True
+    rng: np.random.Generator | None = None
+    social: SocialForce = field(default_factory=SocialForce)
     positions: FloatArray = field(init=False)
     velocities: FloatArray = field(init=False)
     radii: FloatArray = field(init=False)
+    targets: FloatArray = field(init=False)
     _special: list[int] = field(init=False, repr=False)
+    _walkers: np.ndarray = field(init=False, repr=False)
+    _crowd: np.ndarray = field(init=False, repr=False)
+    _speed: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.positions = np.array([o.position for o in self.obstacles], dtype=float).reshape(-1, 2)
         self.velocities = np.array([o.velocity for o in self.obstacles], dtype=float).reshape(-1, 2)
         self.radii = np.array([o.radius for o in self.obstacles], dtype=float).reshape(-1)
-        self._special = [i for i, o in enumerate(self.obstacles) if o.mode != "constant"]
+        self.targets = np.array([o.to if o.to is not None else o.position
+                                 for o in self.obstacles], dtype=float).reshape(-1, 2)
+        self._speed = np.array([o.speed for o in self.obstacles], dtype=float).reshape(-1)
+        self._special = [i for i, o in enumerate(self.obstacles)
+                         if o.mode in ("patrol", "bounce")]
+        modes = np.array([o.mode for o in self.obstacles], dtype=object)
+        self._walkers = np.flatnonzero(modes == "waypoint")
+        self._crowd = np.flatnonzero(modes == "crowd")
+        if (len(self._walkers) or len(self._crowd)) and self.rng is None:
+            self.rng = np.random.default_rng(0)
 
-    def advance(self, dt: float) -> None:
-        """Move every disc by ``dt`` seconds."""
+    def advance(self, dt: float, robot_position: FloatArray | None = None,
+                robot_radius: float = 0.0) -> None:
+        """Move every disc by ``dt`` seconds (the crowd reacts to the robot at
+        ``robot_position``, if given)."""
         if not len(self.obstacles):
             return
+        if len(self._walkers):
+            self._steer_walkers(self._walkers)
+        if len(self._crowd):
+            c = self._crowd
+            acc = social_accelerations(self.social, self.positions[c], self.velocities[c],
+                                       self.radii[c], self.targets[c], self._speed[c],
+                                       self.grid, robot_position, robot_radius)
+            vel = self.velocities[c] + acc * dt
+            cap = self.social.max_speed_factor * self._speed[c]
+            speed = np.linalg.norm(vel, axis=1)
+            vel *= np.minimum(1.0, cap / np.maximum(speed, 1e-9))[:, None]
+            self.velocities[c] = vel
         new = self.positions + self.velocities * dt
         # Constant-velocity discs are done in the line above; only patrol and bounce need a rule.
         for i in self._special:
@@ -83,6 +153,23 @@ class ObstacleField:
             elif ob.mode == "bounce":
                 new[i] = self._bounce(i, new[i], dt)
         self.positions = new
+        walking = np.concatenate([self._walkers, self._crowd])
+        if len(walking):
+            self._retarget(walking)
+
+    def _steer_walkers(self, idx: np.ndarray) -> None:
+        """Waypoint walkers head straight for their targets at their own speed."""
+        to = self.targets[idx] - self.positions[idx]
+        d = np.linalg.norm(to, axis=1, keepdims=True)
+        self.velocities[idx] = self._speed[idx, None] * to / np.maximum(d, 1e-9)
+
+    def _retarget(self, idx: np.ndarray) -> None:
+        """A walker within its radius of its target gets a new random free target."""
+        d = np.linalg.norm(self.targets[idx] - self.positions[idx], axis=1)
+        done = idx[d <= np.maximum(self.radii[idx], 0.3)]
+        assert self.rng is not None
+        for i in done:  # arrivals are rare events (a few per minute): a loop is fine here
+            self.targets[i] = random_free_points(self.grid, 1, float(self.radii[i]), self.rng)[0]
 
     def _bounce(self, i: int, proposal: FloatArray, dt: float) -> FloatArray:
         x0, x1, y0, y1 = self.grid.extent

@@ -45,6 +45,8 @@ from planharness.config import build_config
 from planharness.errors import ConfigError, UserError
 from planharness.maps.grid import OccupancyGrid
 from planharness.maps.loaders import load_map
+from planharness.scenarios.crowd import SocialForce
+from planharness.scenarios.families import FamilySpec, point_along
 from planharness.scenarios.obstacles import MovingObstacle
 from planharness.scenarios.robot import RobotSpec
 from planharness.validation import Pair, Strict, parse_toml, read_bounded, validate
@@ -95,15 +97,7 @@ def _point_along(path: FloatArray | None, s: float) -> tuple[FloatArray, FloatAr
     """The point ``s`` metres along ``path (k, 2)`` and the unit direction there."""
     if path is None or len(path) < 2:
         raise ValueError("an obstacle given by meet_at needs the global path")
-    p = np.asarray(path, dtype=float)
-    seg = np.diff(p, axis=0)
-    length = np.linalg.norm(seg, axis=1)
-    keep = length > 0
-    seg, length, start = seg[keep], length[keep], p[:-1][keep]
-    cum = np.concatenate([[0.0], np.cumsum(length)])
-    i = int(np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(length) - 1))
-    f = float(np.clip((s - cum[i]) / length[i], 0.0, 1.0))
-    return start[i] + f * seg[i], seg[i] / length[i]
+    return point_along(path, s)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -128,6 +122,14 @@ class Scenario:
     sensor_range: float | None = None
     description: str = ""
     source: str = ""
+    #: A scenario family's generator (``[family]``), realised after the listed obstacles.
+    family: FamilySpec | None = None
+    #: The crowd's social-force model (``[family]`` kind "crowd").
+    social: SocialForce = field(default_factory=SocialForce)
+    #: Standard deviations of the noise on the observed obstacle positions (m) and
+    #: velocities (m/s), ``[noise]``: the planner sees the noisy values, collisions use the truth.
+    noise_position: float = 0.0
+    noise_velocity: float = 0.0
 
     def realise(self, rng: np.random.Generator,
                 global_path: FloatArray | None = None) -> tuple[MovingObstacle, ...]:
@@ -137,11 +139,15 @@ class Scenario:
         start to goal), so they meet every pipeline on the route it really plans.
         """
         path = np.stack([self.start, self.goal]) if global_path is None else global_path
-        return tuple(o.realise(self.jitter_time, self.jitter_position, rng, path)
-                     for o in self.obstacles)
+        listed = tuple(o.realise(self.jitter_time, self.jitter_position, rng, path)
+                       for o in self.obstacles)
+        if self.family is None:
+            return listed
+        return listed + self.family.realise(self.grid, self.start, self.goal, path, self.robot,
+                                            rng)
 
     def without_obstacles(self) -> Scenario:
-        return dataclasses.replace(self, obstacles=(), id=self.id + "/static")
+        return dataclasses.replace(self, obstacles=(), family=None, id=self.id + "/static")
 
 
 def scenarios_root() -> Path:
@@ -218,14 +224,47 @@ class ObstacleEntry(Strict):
     to: Pair | None = None
 
 
+class FamilyTable(Strict):
+    """``[family]``: a scenario family's generator (docs/simulation.md, "Scenario families")."""
+
+    kind: Annotated[Literal["head-on", "crossing", "overtaking", "random-waypoint", "crowd"],
+                    Field(description="one of 'head-on', 'crossing', 'overtaking', "
+                                      "'random-waypoint', 'crowd'")]
+    count: Annotated[int, Field(description="an integer from 1 to 500", ge=1, le=500)] = 1
+    speed: Annotated[float, Field(description="a speed in m/s, > 0 and <= 10", gt=0, le=10)] = 0.5
+    speed_spread: Annotated[float, Field(description="a fraction in [0, 1)", ge=0, lt=1)] = 0.0
+    radius: Annotated[float, Field(description="a radius in metres, > 0 and <= 10", gt=0,
+                                   le=10)] = 0.3
+    angle_deg: Annotated[float, Field(description="degrees in [-180, 180]", ge=-180,
+                                      le=180)] = 90.0
+    meet_at: Annotated[float, Field(description="metres along the global path, >= 0", ge=0)] = 8.0
+    spacing: Annotated[float, Field(description="metres, >= 0", ge=0)] = 6.0
+    jitter_time: Annotated[float, Field(description="a fraction in [0, 1)", ge=0, lt=1)] = 0.1
+    jitter_position: Annotated[float, Field(description="metres, >= 0", ge=0)] = 0.3
+    keep_clear: Annotated[float, Field(description="metres, >= 0", ge=0)] = 2.0
+    reaction: Annotated[float, Field(description="the robot's social-force strength in m/s², "
+                                                 ">= 0 (0: the crowd ignores the robot)",
+                                     ge=0)] = 2.1
+
+
+class NoiseTable(Strict):
+    """``[noise]``: noise on what the planner observes of the moving obstacles."""
+
+    position_std: Annotated[float, Field(description="metres, >= 0 and <= 10", ge=0, le=10)] = 0.0
+    velocity_std: Annotated[float, Field(description="m/s, >= 0 and <= 10", ge=0, le=10)] = 0.0
+
+
 class ScenarioFile(Strict):
-    """A scenario file: ``[scenario]``, ``[robot]`` (RobotSpec fields) and ``[[obstacle]]``."""
+    """A scenario file: ``[scenario]``, ``[robot]`` (RobotSpec fields), ``[[obstacle]]``, and
+    optionally ``[family]`` and ``[noise]``."""
 
     scenario: Annotated[ScenarioTable, Field(description="a [scenario] table")] = ScenarioTable()
     robot: Annotated[dict[str, Any], Field(description="a [robot] table of RobotSpec "
                                                        "fields")] = {}  # noqa: RUF012
     obstacle: Annotated[list[ObstacleEntry], Field(max_length=1000,
                                                    description="[[obstacle]] tables")] = []  # noqa: RUF012
+    family: Annotated[FamilyTable, Field(description="a [family] table")] | None = None
+    noise: Annotated[NoiseTable, Field(description="a [noise] table")] = NoiseTable()
 
 
 #: The most simulation steps (time_limit_s / dt) an episode may ask for.
@@ -274,7 +313,20 @@ def scenario_from_dict(data: dict[str, Any], path: Path, overrides: dict[str, An
         goal_tolerance=sc.goal_tolerance, collision=sc.collision,
         obstacles_pass_through_cells=sc.obstacles_pass_through_cells,
         jitter_time=sc.jitter_time, jitter_position=sc.jitter_position,
-        sensor_range=sc.sensor_range, description=sc.description, source=f)
+        sensor_range=sc.sensor_range, description=sc.description, source=f,
+        family=_family(doc.family), social=SocialForce(
+            robot_strength=doc.family.reaction if doc.family is not None else 2.1),
+        noise_position=doc.noise.position_std, noise_velocity=doc.noise.velocity_std)
+
+
+def _family(table: FamilyTable | None) -> FamilySpec | None:
+    if table is None:
+        return None
+    return FamilySpec(kind=table.kind, count=table.count, speed=table.speed,
+                      speed_spread=table.speed_spread, radius=table.radius,
+                      angle_deg=table.angle_deg, meet_at=table.meet_at, spacing=table.spacing,
+                      jitter_time=table.jitter_time, jitter_position=table.jitter_position,
+                      keep_clear=table.keep_clear)
 
 
 def _pair(value: list[float] | None) -> tuple[float, float] | None:

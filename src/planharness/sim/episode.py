@@ -85,7 +85,8 @@ def robot_gaps(grid: Any, position: FloatArray, radius: float, obstacle_position
 
 
 def run_episode(scenario: Scenario, planner: Any, global_path: Path,
-                obstacles: tuple[MovingObstacle, ...], rng: np.random.Generator) -> EpisodeResult:
+                obstacles: tuple[MovingObstacle, ...], rng: np.random.Generator,
+                world_rng: np.random.Generator | None = None) -> EpisodeResult:
     """Simulate one episode.
 
     Parameters
@@ -99,11 +100,18 @@ def run_episode(scenario: Scenario, planner: Any, global_path: Path,
         This seed's realisation (:meth:`Scenario.realise`).
     rng : numpy Generator
         The local planner's stream.
+    world_rng : numpy Generator, optional
+        The environment's stream for what happens during the episode: the walkers' next
+        targets and the noise on the observed obstacles (``[noise]``). Shared by every
+        planner of a seed (default: seed 0).
     """
     robot = scenario.robot
     dt = scenario.dt
     grid = scenario.grid
-    field_ = ObstacleField(obstacles, grid, scenario.obstacles_pass_through_cells)
+    motion_rng, noise_rng = (world_rng or np.random.default_rng(0)).spawn(2)
+    field_ = ObstacleField(obstacles, grid, scenario.obstacles_pass_through_cells, motion_rng,
+                           scenario.social)
+    noisy = scenario.noise_position > 0 or scenario.noise_velocity > 0
     path = np.asarray(global_path, dtype=float).reshape(-1, 2)
     if scenario.start_heading is not None:
         heading = scenario.start_heading
@@ -123,9 +131,13 @@ def run_episode(scenario: Scenario, planner: Any, global_path: Path,
     for k in range(max_steps):
         t = k * dt
         pos, vel, rad = field_.positions, field_.velocities, field_.radii
-        if scenario.sensor_range is not None and len(rad):
+        seen = np.ones(len(rad), dtype=bool)
+        if scenario.sensor_range is not None and len(rad):  # what is in range, truly
             seen = np.linalg.norm(pos - pose[:2], axis=1) <= scenario.sensor_range
-            pos, vel, rad = pos[seen], vel[seen], rad[seen]
+        if noisy and len(rad):  # drawn for every disc, seen or not: the stream stays paired
+            pos = pos + noise_rng.normal(0.0, scenario.noise_position, pos.shape)
+            vel = vel + noise_rng.normal(0.0, scenario.noise_velocity, vel.shape)
+        pos, vel, rad = pos[seen], vel[seen], rad[seen]
         obs = Observation(time_s=t, pose=pose.copy(), velocity=np.array([v, w]), grid=grid,
                           goal=scenario.goal.copy(), obstacle_positions=pos.copy(),
                           obstacle_velocities=vel.copy(), obstacle_radii=rad.copy())
@@ -144,7 +156,7 @@ def run_episode(scenario: Scenario, planner: Any, global_path: Path,
         pose = step(pose, v_new, w_new, dt)
         at_rest = abs(v) < 1e-9  # the robot stood still when this step began
         v, w = v_new, w_new
-        field_.advance(dt)
+        field_.advance(dt, pose[:2], robot.radius)
         c_static, c_moving = robot_gaps(grid, pose[:2], robot.radius, field_.positions,
                                         field_.radii)
         hit = c_static < 0 or c_moving < 0

@@ -73,7 +73,8 @@ class MPPIConfig:
         "doc": "m from the goal where the goal critic takes over from the path critics"})
     obstacle_weight: float = field(default=20.0, metadata={
         "doc": "× Σ over states of (inflation − clearance)² inside the inflation (Nav2 Cost)"})
-    inflation: float = field(default=0.6, metadata={"doc": "m over which static repulsion acts"})
+    inflation: float = field(default=0.3, metadata={
+        "doc": "m over which static repulsion acts (0.6 m stalls the robot in turtlebot3_world)"})
     static_margin: float = field(default=0.1, metadata={
         "doc": "m kept from static obstacles (less: a collision), as DWA's"})
     dynamic_weight: float = field(default=20.0, metadata={
