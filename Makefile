@@ -7,7 +7,7 @@ PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed
 PLUGINS := $(wildcard plugins/*/pyproject.toml) $(wildcard examples/*/pyproject.toml)
 
-.PHONY: setup run ablation movingai demo test test-slow bench lint clean
+.PHONY: setup run ablation movingai local demo test test-slow bench lint clean
 
 $(STAMP): pyproject.toml $(PLUGINS)
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,10 @@ ablation: setup
 # per-bucket tables.
 movingai: setup
 	$(VENV)/bin/harness run suites/movingai.toml
+
+# The local planners over every scenario family (suites/local.toml, 3,600 runs) into reports/local/.
+local: setup
+	$(VENV)/bin/harness run suites/local.toml
 
 # Single plans and one closed-loop episode as pictures under reports/demo/.
 demo: setup

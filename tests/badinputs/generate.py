@@ -456,6 +456,27 @@ radius = 0.5
 """
 
 SCENARIO_CASES: list[tuple[str, str, str, str]] = [
+    # [family] and [noise] (docs/simulation.md, "Scenario families")
+    ("family-kind-unknown", "radius = 0.5\n", 'radius = 0.5\n\n[family]\nkind = "stampede"\n',
+     "family.kind = 'stampede'"),
+    ("family-kind-missing", "radius = 0.5\n", "radius = 0.5\n\n[family]\ncount = 3\n",
+     "family.kind: required"),
+    ("family-count-zero", "radius = 0.5\n", 'radius = 0.5\n\n[family]\nkind = "crowd"\ncount = 0\n',
+     "family.count = 0"),
+    ("family-count-huge", "radius = 0.5\n",
+     'radius = 0.5\n\n[family]\nkind = "crowd"\ncount = 100000\n', "family.count = 100000"),
+    ("family-speed-nan", "radius = 0.5\n", 'radius = 0.5\n\n[family]\nkind = "head-on"\nspeed = nan\n',
+     "family.speed = nan"),
+    ("family-angle-out-of-range", "radius = 0.5\n",
+     'radius = 0.5\n\n[family]\nkind = "crossing"\nangle_deg = 400\n', "family.angle_deg = 400"),
+    ("family-unknown-key", "radius = 0.5\n",
+     'radius = 0.5\n\n[family]\nkind = "crowd"\npeople = 3\n', "family.people"),
+    ("family-radius-too-big", "radius = 0.5\n",
+     'radius = 0.5\n\n[family]\nkind = "crowd"\nradius = 9.0\n', "no free cell"),
+    ("noise-negative", "radius = 0.5\n", "radius = 0.5\n\n[noise]\nposition_std = -0.1\n",
+     "noise.position_std = -0.1"),
+    ("noise-string", "radius = 0.5\n", 'radius = 0.5\n\n[noise]\nvelocity_std = "high"\n',
+     "noise.velocity_std"),
     ("dt-nan", "dt = 0.1", "dt = nan", "scenario.dt = nan"),
     ("dt-inf", "dt = 0.1", "dt = inf", "scenario.dt = inf"),
     ("dt-zero", "dt = 0.1", "dt = 0", "scenario.dt = 0"),

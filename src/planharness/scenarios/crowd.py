@@ -94,10 +94,10 @@ def social_accelerations(params: SocialForce, positions: FloatArray, velocities:
         mag = p.robot_strength * np.exp((radii + robot_radius - d) / p.range_)
         acc += (mag * _weight(heading, away[:, None, :], p.anisotropy)[:, 0])[:, None] * away
     if p.wall_strength > 0:
-        h = 0.02
+        ex, ey = np.array([0.02, 0.0]), np.array([0.0, 0.02])
         c = clearance_lookup(grid, positions)
-        gx = clearance_lookup(grid, positions + [h, 0.0]) - clearance_lookup(grid, positions - [h, 0.0])
-        gy = clearance_lookup(grid, positions + [0.0, h]) - clearance_lookup(grid, positions - [0.0, h])
+        gx = clearance_lookup(grid, positions + ex) - clearance_lookup(grid, positions - ex)
+        gy = clearance_lookup(grid, positions + ey) - clearance_lookup(grid, positions - ey)
         g = np.stack([gx, gy], axis=1)
         g /= np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-9)
         acc += (p.wall_strength * np.exp((radii - c) / p.wall_range))[:, None] * g

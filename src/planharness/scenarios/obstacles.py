@@ -14,7 +14,7 @@ from typing import Literal
 import numpy as np
 
 from planharness._typing import FloatArray
-from planharness.maps.clearance import clearance, distance_field
+from planharness.maps.clearance import clearance, clearance_lookup, distance_field
 from planharness.maps.grid import OccupancyGrid
 from planharness.scenarios.crowd import SocialForce, social_accelerations
 
@@ -45,6 +45,28 @@ def random_free_points(grid: OccupancyGrid, n: int, radius: float, rng: np.rando
                          + (f" {min_distance:g} m from the start and goal" if min_distance else ""))
     pick = centres[rng.integers(0, len(centres), n)]
     return np.asarray(pick + rng.uniform(-0.4, 0.4, (n, 2)) * grid.resolution, dtype=float)
+
+
+#: Candidate targets a walker draws before it settles for one it cannot see.
+TARGET_TRIES = 24
+#: Seconds a walker may stand (speed below 0.05 m/s) before it gives up its target.
+STALL_S = 3.0
+
+
+def visible_targets(grid: OccupancyGrid, positions: FloatArray, radii: FloatArray,
+                    rng: np.random.Generator) -> FloatArray:
+    """A random free target for each walker at ``positions (n, 2)`` that it can walk to in a
+    straight line keeping its radius off the walls (the first of :data:`TARGET_TRIES` draws
+    that can, else the last draw): walkers have no path planner, so a target behind a wall
+    would pin them to it."""
+    out = np.empty_like(positions)
+    for i, (p, r) in enumerate(zip(positions, radii, strict=True)):  # n walkers, rare events
+        cands = random_free_points(grid, TARGET_TRIES, float(r), rng)
+        f = np.linspace(0.0, 1.0, 40)[None, :, None]
+        pts = p + f * (cands[:, None, :] - p)  # (tries, 40, 2)
+        ok = (clearance_lookup(grid, pts) >= r).all(axis=1)
+        out[i] = cands[int(np.argmax(ok))] if ok.any() else cands[-1]
+    return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,6 +126,7 @@ class ObstacleField:
     _walkers: np.ndarray = field(init=False, repr=False)
     _crowd: np.ndarray = field(init=False, repr=False)
     _speed: FloatArray = field(init=False, repr=False)
+    _stalled: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.positions = np.array([o.position for o in self.obstacles], dtype=float).reshape(-1, 2)
@@ -117,8 +140,19 @@ class ObstacleField:
         modes = np.array([o.mode for o in self.obstacles], dtype=object)
         self._walkers = np.flatnonzero(modes == "waypoint")
         self._crowd = np.flatnonzero(modes == "crowd")
-        if (len(self._walkers) or len(self._crowd)) and self.rng is None:
-            self.rng = np.random.default_rng(0)
+        self._stalled = np.zeros(len(self.obstacles))
+        walking = np.concatenate([self._walkers, self._crowd])
+        if len(walking):
+            if self.rng is None:
+                self.rng = np.random.default_rng(0)
+            # Targets the walkers can walk to: their own first ones where those are in sight.
+            p, r = self.positions[walking], self.radii[walking]
+            f = np.linspace(0.0, 1.0, 40)[None, :, None]
+            pts = p[:, None, :] + f * (self.targets[walking][:, None, :] - p[:, None, :])
+            blind = walking[~(clearance_lookup(self.grid, pts) >= r[:, None]).all(axis=1)]
+            if len(blind):
+                self.targets[blind] = visible_targets(self.grid, self.positions[blind],
+                                                      self.radii[blind], self.rng)
 
     def advance(self, dt: float, robot_position: FloatArray | None = None,
                 robot_radius: float = 0.0) -> None:
@@ -155,6 +189,8 @@ class ObstacleField:
         self.positions = new
         walking = np.concatenate([self._walkers, self._crowd])
         if len(walking):
+            slow = np.linalg.norm(self.velocities[walking], axis=1) < 0.05
+            self._stalled[walking] = np.where(slow, self._stalled[walking] + dt, 0.0)
             self._retarget(walking)
 
     def _steer_walkers(self, idx: np.ndarray) -> None:
@@ -164,12 +200,15 @@ class ObstacleField:
         self.velocities[idx] = self._speed[idx, None] * to / np.maximum(d, 1e-9)
 
     def _retarget(self, idx: np.ndarray) -> None:
-        """A walker within its radius of its target gets a new random free target."""
+        """A walker within its radius of its target, or stalled for :data:`STALL_S`, gets a
+        new random target in sight."""
         d = np.linalg.norm(self.targets[idx] - self.positions[idx], axis=1)
-        done = idx[d <= np.maximum(self.radii[idx], 0.3)]
-        assert self.rng is not None
-        for i in done:  # arrivals are rare events (a few per minute): a loop is fine here
-            self.targets[i] = random_free_points(self.grid, 1, float(self.radii[i]), self.rng)[0]
+        done = idx[(d <= np.maximum(self.radii[idx], 0.3)) | (self._stalled[idx] >= STALL_S)]
+        if len(done):
+            assert self.rng is not None
+            self.targets[done] = visible_targets(self.grid, self.positions[done],
+                                                 self.radii[done], self.rng)
+            self._stalled[done] = 0.0
 
     def _bounce(self, i: int, proposal: FloatArray, dt: float) -> FloatArray:
         x0, x1, y0, y1 = self.grid.extent

@@ -47,7 +47,7 @@ from planharness.maps.grid import OccupancyGrid
 from planharness.maps.loaders import load_map
 from planharness.scenarios.crowd import SocialForce
 from planharness.scenarios.families import FamilySpec, point_along
-from planharness.scenarios.obstacles import MovingObstacle
+from planharness.scenarios.obstacles import MovingObstacle, random_free_points
 from planharness.scenarios.robot import RobotSpec
 from planharness.validation import Pair, Strict, parse_toml, read_bounded, validate
 
@@ -306,6 +306,15 @@ def scenario_from_dict(data: dict[str, Any], path: Path, overrides: dict[str, An
             velocity=_pair(ob.velocity) or (0.0, 0.0), meet_at=ob.meet_at, speed=ob.speed,
             side=ob.side, radius=ob.radius, mode=ob.mode, position=_pair(ob.position),
             meet=_pair(ob.meet), meet_time_s=ob.meet_time_s, to=_pair(ob.to)))
+    family = _family(doc.family)
+    if family is not None and family.kind in ("random-waypoint", "crowd"):
+        try:  # walkers need room: a free cell that keeps their radius off the walls
+            random_free_points(grid, 1, family.radius, np.random.default_rng(0),
+                               np.stack([np.array(sc.start), np.array(sc.goal)]),
+                               family.keep_clear)
+        except ValueError as exc:
+            raise UserError(f"{f}: family.radius = {family.radius:g}, family.keep_clear = "
+                            f"{family.keep_clear:g}: {exc} on this map") from None
     return Scenario(
         id=str(sc.id if sc.id is not None else path.stem), grid=grid, start=np.array(sc.start),
         goal=np.array(sc.goal), robot=robot, obstacles=tuple(obstacles),
@@ -314,7 +323,7 @@ def scenario_from_dict(data: dict[str, Any], path: Path, overrides: dict[str, An
         obstacles_pass_through_cells=sc.obstacles_pass_through_cells,
         jitter_time=sc.jitter_time, jitter_position=sc.jitter_position,
         sensor_range=sc.sensor_range, description=sc.description, source=f,
-        family=_family(doc.family), social=SocialForce(
+        family=family, social=SocialForce(
             robot_strength=doc.family.reaction if doc.family is not None else 2.1),
         noise_position=doc.noise.position_std, noise_velocity=doc.noise.velocity_std)
 

@@ -12,7 +12,9 @@ once, lower is better, and the planner adds them.
   comes closer than ``static_margin`` collides, and one inside ``inflation`` pays the squared
   intrusion at each state (Nav2 CostCritic / ObstaclesCritic);
 - ``dynamic``: the same for the moving discs, predicted as IDWA predicts them (docs/paper.md
-  §6: at constant velocity), with ``dynamic_margin`` and ``dynamic_influence``.
+  §6: at constant velocity), with ``dynamic_margin`` and ``dynamic_influence``; the influence
+  grows by ``braking_influence`` × the state's braking distance ``v²/2v̇_b``, so a fast sample
+  is pushed away from discs it could not stop for.
 
 A robot already inside a margin is not stuck: the margin it must keep is the smaller of the
 margin and its present gap, as in DWA.
@@ -25,11 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from planharness._typing import FloatArray
 from planharness.maps.clearance import clearance_lookup, clearance_lookup_xy
 from planharness.planning import Observation
 from planharness_mppi import kernels
-
+from planharness_mppi._typing import Array
 
 #: Metres of static clearance kept within ``near_goal_distance`` of the goal: more than the
 #: clearance lattice's over-estimate near corners (0.007 m on a 1 m grid).
@@ -51,24 +52,26 @@ class CriticWeights:
     dynamic_margin: float
     collision: float
     near_goal_distance: float
+    stop_gain: float
 
     @classmethod
     def from_config(cls, c: Any) -> CriticWeights:
         return cls(c.path_follow_weight, c.path_angle_weight,
                    c.goal_weight, c.obstacle_weight, c.inflation, c.static_margin,
                    c.dynamic_weight, c.dynamic_influence, c.dynamic_margin, c.collision_cost,
-                   c.near_goal_distance)
+                   c.near_goal_distance,
+                   c.braking_influence / (2 * max(c.brake_v, 1e-9)))
 
 
-def cumulative(a: FloatArray, tri: FloatArray) -> FloatArray:
+def cumulative(a: Array, tri: Array) -> Array:
     """``np.cumsum(a, axis=0)`` of ``a (T, K)`` as one matrix product with the lower-triangular
     ones ``tri (T, T)``: numpy's cumsum runs a scalar loop along the axis, the product is BLAS
     (four times faster at 30 × 1,000; the sums' order differs, which float32 scoring allows)."""
-    return tri @ a  # type: ignore[no-any-return]
+    return tri @ a
 
 
-def rollout(pose: FloatArray, v: FloatArray, w: FloatArray, dt: float, tri: FloatArray
-            ) -> tuple[FloatArray, FloatArray, FloatArray]:
+def rollout(pose: Array, v: Array, w: Array, dt: float, tri: Array
+            ) -> tuple[Array, Array, Array]:
     """States of Eq. (14) (docs/paper.md §5) after each step of every sequence, in float32
     (positions to a few micrometres on maps of hundreds of metres; float32 sines and cosines
     are SIMD and about twenty times faster than float64's).
@@ -101,10 +104,10 @@ def rollout(pose: FloatArray, v: FloatArray, w: FloatArray, dt: float, tri: Floa
     return x, y, theta
 
 
-def trajectory_costs(obs: Observation, v: FloatArray, w: FloatArray, dt: float,
-                     times: FloatArray, robot_radius: float, ahead: FloatArray,
-                     near_goal: bool, weights: CriticWeights, tri: FloatArray
-                     ) -> tuple[FloatArray, np.ndarray, dict[str, FloatArray]]:
+def trajectory_costs(obs: Observation, v: Array, w: Array, dt: float,
+                     times: Array, robot_radius: float, ahead: Array,
+                     near_goal: bool, weights: CriticWeights, tri: Array
+                     ) -> tuple[Array, np.ndarray, dict[str, Array]]:
     """Every critic on every sequence.
 
     Parameters
@@ -126,7 +129,7 @@ def trajectory_costs(obs: Observation, v: FloatArray, w: FloatArray, dt: float,
     pose = obs.pose
     x, y, theta = rollout(pose, v, w, dt, tri)
     K = v.shape[1]
-    parts: dict[str, FloatArray] = {}
+    parts: dict[str, Array] = {}
     if near_goal:
         parts["goal"] = c.goal * np.hypot(x - np.float32(obs.goal[0]),
                                           y - np.float32(obs.goal[1])).mean(axis=0)
@@ -160,9 +163,9 @@ def trajectory_costs(obs: Observation, v: FloatArray, w: FloatArray, dt: float,
         to_disc = obs.obstacle_positions - pose[:2]
         here_d = float((np.hypot(to_disc[:, 0], to_disc[:, 1]) - obs.obstacle_radii - rr).min())
         keep = min(c.dynamic_margin, here_d) - 1e-9
-        hit, cost = kernels.disc_costs(x, y, centres.astype(np.float32),
+        hit, cost = kernels.disc_costs(x, y, v, centres.astype(np.float32),
                                        (obs.obstacle_radii + rr).astype(np.float32), keep,
-                                       c.dynamic_influence)
+                                       c.dynamic_influence, c.stop_gain)
         collided |= hit
         parts["dynamic"] = c.dynamic * cost * dt
     costs = np.zeros(K)

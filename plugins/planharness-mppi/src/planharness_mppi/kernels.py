@@ -17,17 +17,20 @@ from typing import Any
 
 import numpy as np
 
-from planharness._typing import FloatArray
+from planharness_mppi._typing import Array
 
 
-def disc_costs_numpy(x: FloatArray, y: FloatArray, centres: FloatArray, reach: FloatArray,
-                     keep: float, influence: float) -> tuple[np.ndarray, FloatArray]:
+def disc_costs_numpy(x: Array, y: Array, speed: Array, centres: Array,
+                     reach: Array, keep: float, influence: float,
+                     stop_gain: float) -> tuple[np.ndarray, Array]:
     """Collision flags and repulsion of each sampled trajectory against the discs.
 
     Parameters
     ----------
     x, y : (T, K) float
         The trajectories' positions (steps along rows).
+    speed : (T, K) float
+        Their speeds.
     centres : (m, T, 2) float
         Each disc's predicted centre at each step.
     reach : (m,) float
@@ -35,35 +38,45 @@ def disc_costs_numpy(x: FloatArray, y: FloatArray, centres: FloatArray, reach: F
     keep : float
         The gap (m) below which a trajectory collides.
     influence : float
-        The gap (m) below which a disc repels.
+        The gap (m) below which a disc repels, at rest.
+    stop_gain : float
+        ``1 / (2 v̇_b)``: a state at speed ``v`` is repelled from ``influence + stop_gain · v²``
+        (its braking distance added), so the faster a sample, the earlier discs push it.
 
     Returns
     -------
     hit : (K,) bool
     cost : (K,) float
-        ``Σ`` over steps and discs of ``(influence − max(gap, 0))²`` where positive.
+        ``Σ`` over steps and discs of ``(reach_v − max(gap, 0))²`` where positive, ``reach_v``
+        the speed-scaled influence.
     """
     K = x.shape[1]
     hit = np.zeros(K, dtype=bool)
     cost = np.zeros(K)
+    scaled = influence + stop_gain * speed * speed
     for j in range(len(reach)):  # m discs: a loop of m passes over (T, K), each vectorised
         gap = np.hypot(x - centres[j, :, :1], y - centres[j, :, 1:]) - reach[j]
         hit |= gap.min(axis=0) < keep
-        intrusion = np.maximum(influence - np.maximum(gap, 0.0), 0.0)
+        intrusion = np.maximum(scaled - np.maximum(gap, 0.0), 0.0)
         cost += (intrusion * intrusion).sum(axis=0)
     return hit, cost
 
 
-def _disc_costs_loop(x: Any, y: Any, centres: Any, reach: Any, keep: float, influence: float,
-                     hit: Any, cost: Any) -> None:
+def _disc_costs_loop(x: Any, y: Any, speed: Any, centres: Any, reach: Any, keep: float,
+                     influence: float, stop_gain: float, hit: Any, cost: Any) -> None:
     T, K = x.shape
     m = reach.shape[0]
+    top = 0.0
+    for t in range(T):
+        for k in range(K):
+            top = max(top, speed[t, k])
+    widest = max(influence + stop_gain * top * top, keep)
     for t in range(T):
         for j in range(m):
             cx = centres[j, t, 0]
             cy = centres[j, t, 1]
             r = reach[j]
-            outer = r + max(influence, keep)
+            outer = r + widest
             outer2 = outer * outer
             for k in range(K):
                 dx = x[t, k] - cx
@@ -74,7 +87,8 @@ def _disc_costs_loop(x: Any, y: Any, centres: Any, reach: Any, keep: float, infl
                     if gap < keep:
                         hit[k] = True
                     g = gap if gap > 0.0 else 0.0
-                    e = influence - g
+                    vk = speed[t, k]
+                    e = influence + stop_gain * vk * vk - g
                     if e > 0.0:
                         cost[k] += e * e
 
@@ -95,14 +109,16 @@ def _compiled() -> Callable[..., None] | None:
     return _COMPILED[0]
 
 
-def disc_costs(x: FloatArray, y: FloatArray, centres: FloatArray, reach: FloatArray,
-               keep: float, influence: float) -> tuple[np.ndarray, FloatArray]:
+def disc_costs(x: Array, y: Array, speed: Array, centres: Array,
+               reach: Array, keep: float, influence: float,
+               stop_gain: float) -> tuple[np.ndarray, Array]:
     """:func:`disc_costs_numpy`, by the numba kernel when numba is there."""
     kernel = _compiled()
     if kernel is None:
-        return disc_costs_numpy(x, y, centres, reach, keep, influence)
+        return disc_costs_numpy(x, y, speed, centres, reach, keep, influence, stop_gain)
     hit = np.zeros(x.shape[1], dtype=np.bool_)
     cost = np.zeros(x.shape[1])
-    kernel(np.ascontiguousarray(x), np.ascontiguousarray(y), np.ascontiguousarray(centres),
-           np.ascontiguousarray(reach, dtype=float), float(keep), float(influence), hit, cost)
+    kernel(np.ascontiguousarray(x), np.ascontiguousarray(y), np.ascontiguousarray(speed),
+           np.ascontiguousarray(centres), np.ascontiguousarray(reach), float(keep),
+           float(influence), float(stop_gain), hit, cost)
     return hit, cost

@@ -9,7 +9,7 @@ update of Williams et al. Eq. (11) with Nav2's control-cost term ``γ Σ u·ε/�
 control of the new nominal sequence is the command; the sequence is shifted by one control
 period and warm-starts the next step.
 
-Readings (docs/local-planners.md, MPPI):
+Readings (docs/simulation.md, MPPI):
 
 - *Noise on accelerations.* Nav2 perturbs velocities; with the paper's limits (v̇ = 0.2 m/s²,
   0.04 m/s per 0.2 s step) almost every velocity perturbation would be clipped away. The noise
@@ -32,9 +32,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from planharness._typing import FloatArray, Path
+from planharness._typing import Path
 from planharness.planning import Command, Observation, PlannerSpecs
 from planharness.scenarios.robot import RobotSpec
+from planharness_mppi._typing import Array
 from planharness_mppi.critics import CriticWeights, cumulative, trajectory_costs
 from planharness_mppi.tracking import PathTracker
 
@@ -54,7 +55,7 @@ class MPPIConfig:
     model_dt: float = field(default=0.2, metadata={
         "doc": "s per rollout step",
         "reading": "not in the paper: 30 × 0.2 s = 6 s, near the 7.5 s the robot needs to stop "
-                   "from full speed (docs/local-planners.md, MPPI)"})
+                   "from full speed (docs/simulation.md, MPPI)"})
     iterations: int = field(default=1, metadata={"doc": "MPPI updates per control step"})
     temperature: float = field(default=0.3, metadata={"doc": "λ of the softmax (Nav2: 0.3)"})
     gamma: float = field(default=0.015, metadata={"doc": "control-cost weight γ (Nav2: 0.015)"})
@@ -80,6 +81,9 @@ class MPPIConfig:
     dynamic_weight: float = field(default=20.0, metadata={
         "doc": "× Σ over states and discs of (influence − gap)² inside the influence"})
     dynamic_influence: float = field(default=1.2, metadata={"doc": "m over which discs repel"})
+    braking_influence: float = field(default=0.0, metadata={
+        "doc": "× the braking distance v²/2v̇_b added to dynamic_influence at each state "
+               "(0, the default: a fixed influence; 0.5 holds the robot back in crowds, docs/simulation.md)"})
     dynamic_margin: float = field(default=0.4, metadata={
         "doc": "m kept from the discs' predicted positions (less: a collision), as IDWA's"})
     near_goal_distance: float = field(default=1.0, metadata={
@@ -108,11 +112,11 @@ class MPPI:
     Config: ClassVar[type[Any]] = MPPIConfig
     readings: ClassVar[tuple[tuple[str, str, str], ...]] = (
         ("noise_space", "accelerations",
-         "docs/local-planners.md, MPPI: the noise is on (v̇, ω̇), so the paper's small limits do "
+         "docs/simulation.md, MPPI: the noise is on (v̇, ω̇), so the paper's small limits do "
          "not clip it away; every sample stays inside the dynamic window"),
         ("prediction", "constant velocity",
-         "the discs are predicted as IDWA predicts them (docs/paper.md §6): straight on at their "
-         "observed velocity"),
+         "docs/simulation.md, MPPI: the discs are predicted as IDWA predicts them, straight on "
+         "at their observed velocity"),
     )
 
     def __init__(self, config: Any = None) -> None:
@@ -131,8 +135,8 @@ class MPPI:
         self._times = c.model_dt * np.arange(1, T + 1)  # (T,) s ahead of now
         self._tri = np.tril(np.ones((T, T), dtype=np.float32))  # cumulative sums as a product
         # The nominal velocities (v, ω) per step, held from the current ones at the start.
-        self._nominal: FloatArray | None = None
-        self._bank: tuple[FloatArray, FloatArray] = (np.zeros((0, T)), np.zeros((0, T)))
+        self._nominal: Array | None = None
+        self._bank: tuple[Array, Array] = (np.zeros((0, T)), np.zeros((0, T)))
         self._std = np.array([c.std_accel_v, c.std_accel_w])
         # σ² of the per-step velocity changes, for the control cost (never 0: no noise, no cost)
         self._var = np.maximum(self._std * c.model_dt, 1e-9) ** 2
@@ -189,7 +193,7 @@ class MPPI:
         return cmd
 
     # -- parts -------------------------------------------------------------------------------
-    def _noise_bank(self) -> tuple[FloatArray, FloatArray]:
+    def _noise_bank(self) -> tuple[Array, Array]:
         """``BANK × (K − 2)`` noise sequences ``(T, ·)`` of per-step velocity changes, drawn
         once per episode; each step takes ``K − 2`` random columns.
 
@@ -203,8 +207,8 @@ class MPPI:
         bw = self.rng.standard_normal(shape, dtype=np.float32) * np.float32(c.std_accel_w * c.model_dt)
         return bv, bw
 
-    def _sample(self, v0: FloatArray, nominal: FloatArray
-                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def _sample(self, v0: Array, nominal: Array
+                ) -> tuple[Array, Array, Array, Array]:
         """Velocity sequences ``v, w (T, K)`` float32: the nominal one, a braking one and
         ``K − 2`` perturbed ones, projected onto the limits (module docstring); and their
         per-step changes ``dv, dw (T, K)`` after clipping to the acceleration limits."""
@@ -231,7 +235,7 @@ class MPPI:
         w[:, 1] = np.maximum(np.abs(v0[1]) - c.brake_w * self._times, 0.0) * np.sign(v0[1])
         return v, w, dv, dw
 
-    def _command(self, obs: Observation, seq: FloatArray, scores: dict[str, float]) -> Command:
+    def _command(self, obs: Observation, seq: Array, scores: dict[str, float]) -> Command:
         """The first step's velocities, reached within one control period, inside the window.
 
         The sequence changes by at most ``v̇ · model_dt`` per step; a control period of ``dt``

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planharness._typing import FloatArray
 from planharness.planning.paths import densify
+from planharness_mppi._typing import Array
 
 #: Metres between the densified path's points.
 SPACING = 0.1
@@ -21,7 +21,7 @@ AHEAD_SPACING = 0.2
 class PathTracker:
     """The robot's progress along ``path (k, 2)`` (its projection, which only moves forward)."""
 
-    def __init__(self, path: FloatArray) -> None:
+    def __init__(self, path: Array) -> None:
         self.points = densify(path, SPACING) if len(path) > 1 else np.asarray(path, dtype=float)
         seg = np.diff(self.points, axis=0)
         self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])  # (P,)
@@ -30,8 +30,8 @@ class PathTracker:
         self.index = 0
         self.stride = max(1, round(AHEAD_SPACING / SPACING))
 
-    def update(self, position: FloatArray, lookahead: float, goal: FloatArray,
-               goal_radius: float) -> tuple[FloatArray, bool]:
+    def update(self, position: Array, lookahead: float, goal: Array,
+               goal_radius: float) -> tuple[Array, bool]:
         """Advance the progress point; return the path ahead of it and whether the goal is
         within ``goal_radius``.
 
