@@ -27,7 +27,7 @@ def test_local_planner_check(pid: str, check: object) -> None:
 
 
 @pytest.mark.parametrize("pid", [p for p in LOCAL if REGISTRY.planners[p].distribution
-                                 == "planharness-dwa"])
+                                 in ("planharness-dwa", "planharness-mppi")])
 def test_built_in_local_planners_finish_the_static_scenario(pid: str) -> None:
     sc = load_scenario("paper/static")
     path, _, _ = shortest_path(sc.grid, sc.start, sc.goal)
