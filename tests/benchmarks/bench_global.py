@@ -60,6 +60,53 @@ def test_search_time_idbo_numpy_reference(benchmark: Any, dense: PlanningQuery) 
         kernels.select(previous)
 
 
+def _idbo(record_time: bool) -> Any:
+    """IDBO with its history's wall times recorded or not (the cost of progress with time)."""
+    base = REGISTRY.planner("idbo")
+
+    class Planner(base):  # type: ignore[misc, valid-type]
+        def make_optimizer(self, packs: int) -> Any:
+            optimizer = super().make_optimizer(packs)
+            optimizer.record_time = record_time
+            return optimizer
+
+    return Planner(base.Config(n_pop=50))
+
+
+@pytest.mark.parametrize("record_time", [True, False], ids=["time-on", "time-off"])
+def test_progress_time_cost_idbo_n50_t100(benchmark: Any, dense: PlanningQuery,
+                                          record_time: bool) -> None:
+    """The IDBO search (N 50, T 100) with and without each row's wall time: side by side."""
+    planner = _idbo(record_time)
+    seeds = iter(range(10**6))
+    result = benchmark.pedantic(lambda: planner.plan(dense, PAPER, np.random.default_rng(next(seeds))),
+                                rounds=30, warmup_rounds=2)
+    assert np.isfinite(result.history.time_s).all() == record_time
+
+
+def test_progress_time_cost_paired(benchmark: Any, dense: PlanningQuery) -> None:
+    """The same, as pairs run one after the other (on, off, on, off, ... over the same seeds), so
+    a loaded machine's drift falls on both: the overhead is the median of the paired ratios."""
+    pairs = 2 if benchmark.disabled else 30
+    on, off = _idbo(True), _idbo(False)
+
+    def paired() -> float:
+        ratios = []
+        for seed in range(pairs):
+            times = []
+            for planner in ((on, off) if seed % 2 else (off, on)):
+                t0 = time.perf_counter()
+                planner.plan(dense, PAPER, np.random.default_rng(seed))
+                times.append(time.perf_counter() - t0)
+            t_off, t_on = times if seed % 2 == 0 else times[::-1]
+            ratios.append(t_on / t_off)
+        return float(np.median(ratios)) - 1.0
+
+    overhead = benchmark.pedantic(paired, rounds=1, iterations=1)
+    benchmark.extra_info["overhead"] = overhead
+    print(f"\nprogress-with-time overhead, median of {pairs} paired ratios: {overhead:+.2%}")
+
+
 def test_postprocess_time_prune_polish(benchmark: Any, dense: PlanningQuery) -> None:
     cls = REGISTRY.planner("idbo")
     raw = cls(cls.Config()).plan(dense, PAPER, np.random.default_rng(0)).path

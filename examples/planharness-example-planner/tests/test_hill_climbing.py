@@ -28,6 +28,9 @@ def test_finds_a_collision_free_path(planharness_query: Any) -> None:
     assert result.status.value == "exact_solution"
     assert result.source in ("planner", "final-repair")
     assert len(result.history) == 61
+    # Progress with time comes with the template: every row's seconds since the plan started.
+    seconds = result.history.time_s
+    assert np.all(seconds > 0) and np.all(np.diff(seconds) >= 0)
 
 
 def test_climbs_a_sphere() -> None:

@@ -46,6 +46,18 @@ def test_counts_every_evaluation_and_keeps_the_epoch_budget(name: str) -> None:
     assert best == sorted(best, reverse=True)
 
 
+def test_history_rows_carry_the_time_since_the_plan_started() -> None:
+    import time
+
+    sphere = BoxProblem(np.full(4, -5.0), np.full(4, 5.0), lambda X: (X**2).sum(axis=1))
+    opt = MealpyOptimizer(MealpyPlanner.Config(n_pop=20, pack_size=10), packs=2)
+    started = time.perf_counter() - 1.0  # the plan began a second before the search
+    out = opt.run(sphere, Budget(max_iterations=10), np.random.default_rng(0), started=started)
+    seconds = np.array([h[3] for h in out.history])
+    assert np.all(seconds >= 1.0) and np.all(np.diff(seconds) >= 0)
+    assert seconds[-1] <= time.perf_counter() - started
+
+
 def test_plans_a_feasible_path_and_repeats_with_the_seed(planharness_query: Any) -> None:
     # The dense paper map is hard for any search alone: the harness's final repair makes sure
     # there is a path to compare (and the result says who made it).

@@ -38,6 +38,22 @@ def test_rrtstar_is_seeded_exact_and_never_beats_the_optimum(query: PlanningQuer
     assert a.n_iterations == 1500 and a.n_evaluations > 0 and len(a.history) > 0
 
 
+def test_history_has_a_row_per_intermediate_solution_with_its_time(query: PlanningQuery) -> None:
+    cls = load_registry().planner("ompl-rrtstar")
+    out = cls().plan(query, Budget(max_iterations=1500), np.random.default_rng(1))
+    h = out.history
+    cost = h.best_cost
+    assert np.all(np.diff(h.iteration) > 0) and np.all(np.diff(h.time_s) >= 0)
+    assert 0 < h.time_s[0] and h.time_s[-1] <= out.extra["solve_s"]
+    # Every improvement of the best cost has its own row: rows between the every-50 ones.
+    improved = np.flatnonzero(np.diff(cost[np.isfinite(cost)]) < 0)
+    assert len(improved) >= 1
+    off_grid = h.iteration[np.isfinite(cost)][improved + 1] % 50 != 0
+    assert off_grid.any()
+    final = float(np.linalg.norm(np.diff(out.path, axis=0), axis=1).sum())
+    assert h.best_feasible_length[-1] == pytest.approx(final, rel=1e-9)
+
+
 def test_any_planner_by_name_and_a_bad_name_is_a_crash_not_an_exception(query: PlanningQuery) -> None:
     cls = load_registry().planner("ompl")
     ok = cls(cls.Config(planner="BITstar")).plan(query, Budget(max_time_s=0.3), np.random.default_rng(0))

@@ -59,8 +59,9 @@ class OptimizeResult:
     f_best: float
     n_evaluations: int
     n_iterations: int
-    #: rows of (iteration, evaluations so far, best F so far)
-    history: list[tuple[int, int, float]] = field(default_factory=list)
+    #: rows of (iteration, evaluations so far, best F so far, seconds since ``started``); the
+    #: time is ``nan`` when the optimizer's ``record_time`` is off
+    history: list[tuple[int, int, float, float]] = field(default_factory=list)
     #: the best position of each pack, (packs, d)
     pack_best_x: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
     pack_best_f: FloatArray = field(default_factory=lambda: np.zeros(0))
@@ -73,6 +74,9 @@ class PopulationOptimizer(ABC):
     #: read: personal bests ``(packs, m, d)`` and their values ``(packs, m)``.
     X: FloatArray
     F: FloatArray
+    #: Record each history row's wall time. On by default; off only to measure what recording
+    #: costs (tests/benchmarks/bench_global.py), its rows' time then ``nan``.
+    record_time: bool = True
 
     def __init__(self, n_pop: int, packs: int = 1) -> None:
         if n_pop < 2 or packs < 1 or n_pop % packs or n_pop // packs < 2:
@@ -167,16 +171,20 @@ class PopulationOptimizer(ABC):
 
     # -- the loop -------------------------------------------------------------------------------
     def run(self, problem: BoxProblem, budget: Budget, rng: np.random.Generator,
-            on_iteration: Callable[[int, int], None] | None = None) -> OptimizeResult:
+            on_iteration: Callable[[int, int], None] | None = None,
+            started: float | None = None) -> OptimizeResult:
         """Optimise until the budget is spent.
 
         ``budget.max_iterations`` counts update iterations after the initial population
         (the paper's T); ``max_evaluations`` counts rows evaluated, the initial ones included.
         Without an iteration limit, the schedule of time-dependent parameters assumes 100.
+        ``started`` is the ``time.perf_counter()`` the history's times count from (the plan's
+        start; default: this call's); the time budget always counts from this call.
         """
         t0 = time.perf_counter()
+        zero = t0 if started is None else started
         self.setup(problem, budget.max_iterations or 100)
-        history: list[tuple[int, int, float]] = []
+        history: list[tuple[int, int, float, float]] = []
         f_best = math.inf
         while True:
             X = self.ask(rng)
@@ -187,10 +195,14 @@ class PopulationOptimizer(ABC):
             self.tell(X, F)
             f_best = min(f_best, float(F.min()))
             iteration = self._t - 1
-            history.append((iteration, problem.n_evaluations, f_best))
             if on_iteration is not None:
                 on_iteration(iteration, problem.n_evaluations)
-            if budget.exhausted(iteration, problem.n_evaluations, time.perf_counter() - t0):
+            # One clock read per iteration serves the history and the budget check (after the
+            # callback, whose harness steps may improve the best feasible path).
+            now = time.perf_counter()
+            history.append((iteration, problem.n_evaluations, f_best,
+                            now - zero if self.record_time else math.nan))
+            if budget.exhausted(iteration, problem.n_evaluations, now - t0):
                 break
         bx, bf = self.best()
         i = int(np.argmin(bf))

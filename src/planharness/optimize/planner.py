@@ -27,6 +27,7 @@ The result's path is the shortest archived path; the other packs' archived paths
 from __future__ import annotations
 
 import dataclasses
+import time
 import typing
 from abc import abstractmethod
 from dataclasses import dataclass, field
@@ -209,6 +210,7 @@ class MetaheuristicPlanner:
         """The optimizer for this run (fresh per plan)."""
 
     def plan(self, query: PlanningQuery, budget: Budget, rng: np.random.Generator) -> PlanResult:
+        started = time.perf_counter()  # the history's times count from here
         c = self.config
         budget = self.default_budget if budget.unlimited else budget
         # The search runs on the map moved to origin (0, 0) and in a decision frame of its own
@@ -289,7 +291,7 @@ class MetaheuristicPlanner:
 
         problem = BoxProblem(*enc.bounds(), objective)
         feasible_history: list[float] = []
-        result = optimizer.run(problem, budget, rng, on_iteration=on_iteration)
+        result = optimizer.run(problem, budget, rng, on_iteration=on_iteration, started=started)
         if feasible_history:
             feasible_history[-1] = archive.best()
         if c.repair != "none" and not np.isfinite(archive.best()):
@@ -297,8 +299,10 @@ class MetaheuristicPlanner:
             repair_packs(np.argsort(result.pack_best_f), "final-repair")
             if not np.isfinite(archive.best()):
                 repair_packs(np.argsort(result.pack_best_f), "final-repair", search=True)
-        rows = [(it, ev, f, fl if np.isfinite(fl) else np.nan)
-                for (it, ev, f), fl in zip(result.history, feasible_history, strict=True)]
+        # An optimizer written before rows carried their time gives 3-tuples: time unknown.
+        rows = [(row[0], row[1], row[2], fl if np.isfinite(fl) else np.nan,
+                 row[3] if len(row) > 3 else np.nan)
+                for row, fl in zip(result.history, feasible_history, strict=True)]
         history = ConvergenceHistory.from_rows(rows)
         extra = {"repair_segment_tests": float(repair_stats["tests"]),
                  "repaired_packs": float(repair_stats["repaired"]),

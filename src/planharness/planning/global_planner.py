@@ -43,23 +43,35 @@ class ConvergenceHistory:
         Best cost found so far (``inf`` until a candidate is scored).
     best_feasible_length : (t,) float
         Length of the best path known to be collision-free so far (``nan`` while none).
+    time_s : (t,) float
+        Wall time since the plan started, seconds, when the row was recorded (``nan`` where a
+        planner does not say). A history built without it gets ``nan`` throughout, so planners
+        written before it existed stay valid.
     """
 
     iteration: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     evaluations: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     best_cost: np.ndarray = field(default_factory=lambda: np.zeros(0))
     best_feasible_length: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    time_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        n = len(np.asarray(self.iteration))
+        if len(np.asarray(self.time_s)) == 0 and n:
+            object.__setattr__(self, "time_s", np.full(n, np.nan))
 
     def __len__(self) -> int:
         return len(self.iteration)
 
     @classmethod
-    def from_rows(cls, rows: list[tuple[int, int, float, float]]) -> ConvergenceHistory:
+    def from_rows(cls, rows: list[tuple[float, ...]]) -> ConvergenceHistory:
+        """Rows of (iteration, evaluations, best cost, best feasible length[, time_s])."""
         if not rows:
             return cls()
         arr = np.asarray(rows, dtype=float)
+        time_s = arr[:, 4] if arr.shape[1] > 4 else np.full(len(arr), np.nan)
         return cls(iteration=arr[:, 0].astype(np.int64), evaluations=arr[:, 1].astype(np.int64),
-                   best_cost=arr[:, 2], best_feasible_length=arr[:, 3])
+                   best_cost=arr[:, 2], best_feasible_length=arr[:, 3], time_s=time_s)
 
 
 #: Who made a result's path: the planner's own search, or a harness step run inside plan()

@@ -162,7 +162,8 @@ def result_problem(result: Any) -> str:
         if not isinstance(result.history, ConvergenceHistory):
             return f"history is {type(result.history).__name__}, not a ConvergenceHistory"
         lengths = {len(np.asarray(getattr(result.history, f)))
-                   for f in ("iteration", "evaluations", "best_cost", "best_feasible_length")}
+                   for f in ("iteration", "evaluations", "best_cost", "best_feasible_length",
+                             "time_s")}
         if len(lengths) != 1:
             return "history's columns differ in length"
         dict(result.extra)

@@ -134,6 +134,7 @@ class AStar:
 
     def plan(self, query: PlanningQuery, budget: Budget, rng: np.random.Generator) -> PlanResult:
         del rng  # deterministic
+        started = time.perf_counter()
         grid = query.grid
         rows, cols = grid.cell_of(np.stack([query.start, query.goal]))
         if rows[0] < 0:
@@ -145,7 +146,8 @@ class AStar:
             ~grid.occ, (int(rows[0]), int(cols[0])), (int(rows[1]), int(cols[1])),
             self.config.connectivity, deadline=deadline, max_expansions=budget.max_iterations)
         history = ConvergenceHistory.from_rows(
-            [(expansions, expansions, cost * grid.resolution, cost * grid.resolution)]
+            [(expansions, expansions, cost * grid.resolution, cost * grid.resolution,
+              time.perf_counter() - started)]
             if cells is not None else [])
         if cells is None:
             out_of_budget = math.isinf(cost) and (

@@ -59,7 +59,7 @@ CREATE TABLE IF NOT EXISTS run_values (
     WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS convergence (
     run_key TEXT NOT NULL, iteration INTEGER NOT NULL, evaluations INTEGER, best_cost REAL,
-    best_feasible_length REAL, PRIMARY KEY (run_key, iteration)) WITHOUT ROWID;
+    best_feasible_length REAL, time_s REAL, PRIMARY KEY (run_key, iteration)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS arrays (
     run_key TEXT NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY (run_key, name))
     WITHOUT ROWID;
@@ -73,6 +73,8 @@ CREATE TABLE IF NOT EXISTS steps (
 #: before them gets them (empty) when opened, so old results stay readable.
 ADDED_RUN_COLUMNS = (("status_class", "TEXT DEFAULT ''"), ("extra", "TEXT DEFAULT '{}'"),
                      ("provenance", "TEXT DEFAULT '{}'"))
+#: Columns added to ``convergence`` the same way: ``time_s`` (seconds since the plan started).
+ADDED_CONVERGENCE_COLUMNS = (("time_s", "REAL"),)
 
 #: Columns added to ``scenarios`` later (a problem-set scenario's origin and its published
 #: 8-connected optimum); NULL for other scenarios and in older databases.
@@ -165,6 +167,10 @@ class ResultStore:
                 for name, decl in ADDED_SCENARIO_COLUMNS:
                     if name not in have:
                         self.conn.execute(f"ALTER TABLE scenarios ADD COLUMN {name} {decl}")
+                have = {r[1] for r in self.conn.execute("PRAGMA table_info(convergence)")}
+                for name, decl in ADDED_CONVERGENCE_COLUMNS:
+                    if name not in have:
+                        self.conn.execute(f"ALTER TABLE convergence ADD COLUMN {name} {decl}")
         except sqlite3.DatabaseError as exc:
             raise UserError(f"{self.path}: not a planharness results database ({exc})") from None
 
@@ -262,9 +268,10 @@ class ResultStore:
                                   ((key, k, _real(v)) for k, v in sorted(record.values.items())))
             if len(record.history):
                 self.conn.executemany(
-                    "INSERT OR REPLACE INTO convergence VALUES (?, ?, ?, ?, ?)",
-                    ((key, int(r[0]), int(r[1]), _real(r[2]), _real(r[3]))
-                     for r in record.history))
+                    "INSERT OR REPLACE INTO convergence (run_key, iteration, evaluations, "
+                    "best_cost, best_feasible_length, time_s) VALUES (?, ?, ?, ?, ?, ?)",
+                    ((key, int(r[0]), int(r[1]), _real(r[2]), _real(r[3]),
+                      _real(r[4]) if len(r) > 4 else None) for r in record.history))
             self.conn.executemany("INSERT OR REPLACE INTO arrays VALUES (?, ?, ?)",
                                   ((key, name, _blob(a)) for name, a in record.arrays.items()))
             if record.steps:

@@ -243,7 +243,7 @@ def _record_global(spec: RunSpec, outcome: GlobalOutcome, record: RunRecord,
     if outcome.result is not None and len(outcome.result.history):
         h = outcome.result.history
         record.history = np.column_stack([h.iteration, h.evaluations, h.best_cost,
-                                          h.best_feasible_length]).astype(float)
+                                          h.best_feasible_length, h.time_s]).astype(float)
 
 
 def _json_extra(extra: Any) -> dict[str, Any]:

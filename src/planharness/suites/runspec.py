@@ -72,8 +72,9 @@ class RunRecord:
     arrays : dict of str to ndarray
         ``raw_path (k, 2)``, ``path (k, 2)``; for pipelines also ``trajectory (T, 3)`` and
         ``obstacle_tracks (T, m, 2)``.
-    history : (t, 4) float
-        Convergence rows: iteration, evaluations, best cost, best feasible length.
+    history : (t, 5) float
+        Convergence rows: iteration, evaluations, best cost, best feasible length, seconds
+        since the plan started (``nan`` where the planner did not say).
     steps : dict of str to (T,) ndarray
         Per-step episode log (pipelines).
     obstacles : list of dict
@@ -94,7 +95,7 @@ class RunRecord:
     values: dict[str, float | None] = field(default_factory=dict)
     text: dict[str, str] = field(default_factory=dict)
     arrays: dict[str, np.ndarray] = field(default_factory=dict)
-    history: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    history: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
     steps: dict[str, np.ndarray] = field(default_factory=dict)
     obstacles: list[dict[str, Any]] = field(default_factory=list)
     worker: str = ""

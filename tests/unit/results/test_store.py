@@ -43,6 +43,9 @@ def test_round_trip_of_a_plan_and_a_pipeline_run(tmp_path: Path) -> None:
         assert traj is not None and np.allclose(traj[:, 0], steps["x"])
         conv = store.convergence()
         assert set(conv["run_key"]) == {plan.run_key, pipe.run_key}
+        # Each row's seconds since its plan started, stored beside its evaluations.
+        seconds = conv.loc[conv["run_key"] == plan.run_key, "time_s"].to_numpy()
+        assert np.all(seconds >= 0) and np.all(np.diff(seconds) >= 0)
         grid = store.scenarios()
         assert set(grid["scenario"]) == {"dense", "single"}
 
@@ -126,3 +129,14 @@ def test_an_older_database_gets_the_new_columns(tmp_path: Path) -> None:
     with ResultStore(db) as store:
         names = {r[1] for r in store.conn.execute("PRAGMA table_info(runs)")}
     assert {"status_class", "extra", "provenance"} <= names
+
+
+def test_an_older_database_gets_the_convergence_time_column(tmp_path: Path) -> None:
+    db = tmp_path / "old.sqlite"
+    ResultStore(db).close()
+    with sqlite3.connect(db) as conn:
+        conn.execute("ALTER TABLE convergence DROP COLUMN time_s")
+        conn.execute("INSERT INTO convergence VALUES ('k', 0, 50, 3.0, 2.5)")
+    with ResultStore(db) as store:
+        rows = store.conn.execute("SELECT iteration, time_s FROM convergence").fetchall()
+    assert rows == [(0, None)]  # the old row kept, its time unknown

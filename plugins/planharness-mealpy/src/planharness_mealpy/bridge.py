@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -93,8 +94,12 @@ class MealpyOptimizer(PopulationOptimizer):
         self.F_best = problem.evaluate(self.X_best)
 
     def run(self, problem: BoxProblem, budget: Budget, rng: np.random.Generator,
-            on_iteration: Callable[[int, int], None] | None = None) -> OptimizeResult:
+            on_iteration: Callable[[int, int], None] | None = None,
+            started: float | None = None) -> OptimizeResult:
         from mealpy import FloatVar
+
+        t_run = time.perf_counter()
+        offset = t_run - (t_run if started is None else started)
 
         epochs = budget.max_iterations or 100
         d = problem.lb.shape[0]
@@ -103,6 +108,8 @@ class MealpyOptimizer(PopulationOptimizer):
         #: best F after each epoch, per pack, and evaluations spent when it was recorded
         best_at = np.full((self.packs, epochs + 1), np.inf)
         evals_at = np.zeros((self.packs, epochs + 1), dtype=np.int64)
+        #: seconds since the pack's run began when the epoch's best was recorded
+        times_at = np.zeros((self.packs, epochs + 1))
 
         def objective(x: np.ndarray) -> float:
             return float(problem.evaluate(np.asarray(x, dtype=float)[None])[0])
@@ -110,15 +117,18 @@ class MealpyOptimizer(PopulationOptimizer):
         base_track = self.cls.track_optimize_step
         for p in range(self.packs):
             start = problem.n_evaluations
+            pack_t0 = time.perf_counter()
 
             # mealpy calls this after every epoch: record the pack's best and its evaluations.
             def track(model: Any, pop: Any = None, epoch: int | None = None,
-                      runtime: float | None = None, _p: int = p, _start: int = start) -> None:
+                      runtime: float | None = None, _p: int = p, _start: int = start,
+                      _t0: float = pack_t0) -> None:
                 base_track(model, pop, epoch, runtime)
                 e = int(epoch or 0)
                 if e <= epochs:
                     best_at[_p, e] = model.g_best.target.fitness
                     evals_at[_p, e] = problem.n_evaluations - _start
+                    times_at[_p, e] = time.perf_counter() - _t0
 
             tracked = type(self.cls.__name__, (self.cls,), {"track_optimize_step": track})
             model = tracked(epoch=epochs, pop_size=self.m, **self.c.params)
@@ -136,13 +146,16 @@ class MealpyOptimizer(PopulationOptimizer):
             best_at[p, 0] = min(best_at[p, 0], best_at[p, 1:].min(initial=math.inf))
             evals_at[p, 0] = min(self.m, problem.n_evaluations - start)
         # One history row per epoch across packs, as if they ran side by side (they are
-        # independent, so the best after epoch t is the minimum over packs).
+        # independent, so the best after epoch t is the minimum over packs); evaluations and
+        # seconds are the packs' sums up to epoch t: the work a side-by-side run would have done.
         done = int(np.max(np.flatnonzero(np.isfinite(best_at).any(axis=0)), initial=0))
         best_run = np.minimum.accumulate(np.where(np.isfinite(best_at), best_at, np.inf), axis=1)
         evals_run = np.maximum.accumulate(evals_at, axis=1).sum(axis=0)
+        times_run = offset + np.maximum.accumulate(times_at, axis=1).sum(axis=0)
         history = []
         for t in range(1, done + 1):
-            history.append((t, int(evals_run[t]), float(best_run[:, t].min())))
+            seconds = float(times_run[t]) if self.record_time else math.nan
+            history.append((t, int(evals_run[t]), float(best_run[:, t].min()), seconds))
             if on_iteration is not None:
                 on_iteration(t, int(evals_run[t]))
         i = int(np.argmin(self.F_best))

@@ -95,8 +95,11 @@ class _OmplPlanner:
         total_s = time.perf_counter() - t0
         if not out.ok:
             return PlanResult(PlanStatus.CRASH, message=out.error)
+        # Times count from the start of OMPL's solve: forking and building OMPL's objects are
+        # setup, reported apart (setup_s) and never charged to the budget.
         history = ConvergenceHistory.from_rows(
-            [(it, ev, cost, cost if np.isfinite(cost) else np.nan) for it, ev, cost in out.history])
+            [(it, ev, cost, cost if np.isfinite(cost) else np.nan, t)
+             for it, ev, cost, t in out.history])
         # setup_s: forking the child and building OMPL's objects, which the harness reports
         # apart and never charges to the budget (only solve_s is the search).
         extra = {"solve_s": out.solve_s, "setup_s": max(0.0, total_s - out.solve_s),

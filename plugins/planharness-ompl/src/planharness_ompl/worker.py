@@ -51,7 +51,8 @@ class OmplOutcome:
     iterations: int = 0
     motion_checks: int = 0
     solve_s: float = 0.0
-    history: list[tuple[int, int, float]] = field(default_factory=list)
+    #: rows of (iterations, motion checks, best cost, seconds since solve began)
+    history: list[tuple[int, int, float, float]] = field(default_factory=list)
     error: str = ""
 
 
@@ -106,15 +107,23 @@ def _solve(job: OmplJob, rule: ScalarRule) -> OmplOutcome:
             raise ValueError(f"OMPL planner {job.planner} has no parameter {key!r}")
         setter(value)
     ss.setPlanner(planner)
-    history: list[tuple[int, int, float]] = []
+    history: list[tuple[int, int, float, float]] = []
     t0 = time.perf_counter()
     has_iterations = hasattr(planner, "numIterations")
     has_cost = hasattr(planner, "bestCost")
 
     def stop() -> bool:
+        # OMPL's progress properties (iterations, best cost), read where the planner polls its
+        # termination condition, once per iteration: a row every progress_every iterations and
+        # one at each intermediate solution (the best cost fell). The bindings can take neither
+        # an intermediate-solution callback nor the progress-property map (their std::function
+        # types have no Python conversion), so this is where both can be read.
         n = int(planner.numIterations()) if has_iterations else 0
-        if has_cost and n and n % job.progress_every == 0 and (not history or history[-1][0] != n):
-            history.append((n, counter["checks"], float(planner.bestCost().value())))
+        if has_cost and n and (not history or history[-1][0] != n):
+            cost = float(planner.bestCost().value())
+            improved = cost < (history[-1][2] if history else np.inf)
+            if improved or n % job.progress_every == 0:
+                history.append((n, counter["checks"], cost, time.perf_counter() - t0))
         if job.max_iterations is not None and has_iterations and n >= job.max_iterations:
             return True
         return job.max_time_s is not None and time.perf_counter() - t0 >= job.max_time_s
