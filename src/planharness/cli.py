@@ -138,9 +138,18 @@ def build_parser() -> argparse.ArgumentParser:
 
     p_exp = sub.add_parser("export", help="export the results tables")
     p_exp.add_argument("dir", type=Path, help="an output folder of harness run")
-    p_exp.add_argument("--format", choices=("csv", "parquet"), default="csv")
+    p_exp.add_argument("--format", choices=("csv", "parquet") + EXPORT_FORMATS, default="csv",
+                       help="csv or parquet (the tables); plannerarena (OMPL benchmark logs, "
+                            "one per scenario)")
     p_exp.add_argument("--to", type=Path, default=None, metavar="DIR",
                        help="where to write (default: DIR/export/)")
+
+    p_imp = sub.add_parser("import", help="OMPL benchmark logs as a results database")
+    p_imp.add_argument("source", choices=("ompl",), help="the logs' kind: ompl")
+    p_imp.add_argument("logs", nargs="+", type=Path, metavar="LOG",
+                       help="OMPL benchmark log files (one experiment each)")
+    p_imp.add_argument("--out", type=Path, required=True, metavar="DIR",
+                       help="a new output folder: DIR/results.sqlite, then `harness report DIR`")
 
     p_schema = sub.add_parser("schema", help="the suite format's JSON Schema, for editors")
     p_schema.add_argument("--indent", type=int, default=2, choices=range(0, 9), metavar="N")
@@ -157,7 +166,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         handler = {"list": cmd_list, "plan": cmd_plan, "simulate": cmd_simulate,
                    "validate": cmd_validate, "run": cmd_run, "report": cmd_report,
-                   "export": cmd_export, "readings": cmd_readings,
+                   "export": cmd_export, "import": cmd_import, "readings": cmd_readings,
                    "schema": cmd_schema}[args.command]
         return handler(args)
     except UserError as exc:
@@ -604,14 +613,41 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Export formats written by their own modules (docs/results.md), besides the tables.
+EXPORT_FORMATS = ("plannerarena",)
+
+
+def _export_other(fmt: str, out_dir: Path, to: Path | None) -> list[Path]:
+    if fmt == "plannerarena":
+        from planharness.results.plannerarena import export_plannerarena
+
+        return export_plannerarena(out_dir, to)
+    raise AssertionError(fmt)  # argparse allows only the formats above
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     from planharness.results.export import export
 
     if args.to is not None:
         check_writable_dir(args.to, "--to")
-    files = export(args.dir, args.format, args.to)
+    if args.format in EXPORT_FORMATS:
+        files = _export_other(args.format, args.dir, args.to)
+    else:
+        files = export(args.dir, args.format, args.to)
     for f in files:
         print(f)
+    return 0
+
+
+def cmd_import(args: argparse.Namespace) -> int:
+    from planharness.results.ompl_import import import_ompl
+
+    for log in args.logs:
+        if not log.is_file():
+            raise ConfigError(f"{log}: no such OMPL log file")
+    check_writable_dir(args.out, "--out")
+    db = import_ompl(args.logs, args.out)
+    print(f"imported {len(args.logs)} log(s) into {db}; `harness report {args.out}` reports them")
     return 0
 
 

@@ -416,7 +416,8 @@ class _Builder:
                             f"{kind}_{m}", f"{self.label(m)} per planner and scenario "
                             f"(successful runs; each point a seed{'; log axis' if log else ''}).")
         if kind == "plan":
-            conv = self.conv[self.conv["kind"] == "plan"]
+            # Imported OMPL logs may count no evaluations: their progress is in seconds only.
+            conv = self.conv[(self.conv["kind"] == "plan") & self.conv["evaluations"].notna()]
             if len(conv):
                 optima = {str(k): float(v) for k, v in self.scenarios["optimum"].items()
                           if v is not None and np.isfinite(v)}
@@ -503,6 +504,8 @@ class _Builder:
         if scenario not in self.scenarios.index:
             return
         row = self.scenarios.loc[scenario]
+        if row["occ"] is None:  # imported from OMPL logs: no map to draw on
+            return
         grid = _grid(row)
         rep = int(df["repetition"].min())
         items = []
