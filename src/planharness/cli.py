@@ -140,7 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
     p_exp.add_argument("dir", type=Path, help="an output folder of harness run")
     p_exp.add_argument("--format", choices=("csv", "parquet") + EXPORT_FORMATS, default="csv",
                        help="csv or parquet (the tables); plannerarena (OMPL benchmark logs, "
-                            "one per scenario)")
+                            "one per scenario); ioh (IOHprofiler's format, for IOHanalyzer)")
     p_exp.add_argument("--to", type=Path, default=None, metavar="DIR",
                        help="where to write (default: DIR/export/)")
 
@@ -614,7 +614,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 #: Export formats written by their own modules (docs/results.md), besides the tables.
-EXPORT_FORMATS = ("plannerarena",)
+EXPORT_FORMATS = ("plannerarena", "ioh")
 
 
 def _export_other(fmt: str, out_dir: Path, to: Path | None) -> list[Path]:
@@ -622,6 +622,10 @@ def _export_other(fmt: str, out_dir: Path, to: Path | None) -> list[Path]:
         from planharness.results.plannerarena import export_plannerarena
 
         return export_plannerarena(out_dir, to)
+    if fmt == "ioh":
+        from planharness.results.ioh import export_ioh
+
+        return export_ioh(out_dir, to)
     raise AssertionError(fmt)  # argparse allows only the formats above
 
 

@@ -184,3 +184,48 @@ def test_bad_logs_and_an_existing_database_are_one_line_errors(results: Path,
     proc = harness("import", "ompl", str(bad), "--out", str(results))
     assert proc.returncode == 2 and "already there" in proc.stderr
     assert (results / "results.sqlite").stat().st_size == before
+
+
+def test_iohinspector_loads_the_ioh_export_and_agrees_with_planharness(results: Path,
+                                                                       tmp_path: Path) -> None:
+    import iohinspector
+
+    from planharness.analysis.anytime import fixed_budget, runtime_table
+
+    d = tmp_path / "ioh"
+    proc = harness("export", str(results), "--format", "ioh", "--to", str(d))
+    assert proc.returncode == 0, proc.stderr
+    manager = iohinspector.DataManager()
+    manager.add_folder(str(d))
+    data = manager.load(monotonic=False, include_meta_data=True).to_pandas()
+    runs, conv = _stored(results)
+    overview = manager.overview.to_pandas()
+    # One function per scenario, the dimension the encoding's (2 K = 8; 2 for RRT* and A*).
+    assert sorted(overview["function_name"].unique()) == ["dense", "sparse"]
+    dims = overview.groupby("algorithm_name")["dimension"].first().to_dict()
+    assert dims == {"astar": 2, "gwo-small": 8, "idbo-small": 8, "rrtstar": 2}
+    assert len(overview) == len(runs)
+    with ResultStore(results / "results.sqlite", create=False) as store:
+        optima = store.scenarios().set_index("scenario")["optimum"].to_dict()
+    f_opt = overview.loc[overview["function_name"] == "sparse", "f_opt"].iloc[0]
+    assert f_opt == optima["sparse"]
+    # Fixed target: RRT* on sparse, its first run, target (1 + 0.05) f_opt, from the loaded rows.
+    one = data[(data["algorithm_name"] == "rrtstar") & (data["function_name"] == "sparse")]
+    first = one[one["run_id"] == one["run_id"].min()]
+    target = 1.05 * f_opt
+    reached = first[first["raw_y"] <= target]
+    assert len(reached), "the test's run should reach the target"
+    theirs_rt = float(reached["evaluations"].min())
+    rt = runtime_table(runs, conv, optima)
+    mine = rt[(rt["planner"] == "rrtstar") & (rt["scenario"] == "sparse")
+              & (rt["repetition"] == 0) & (rt["epsilon"] == 0.05)]
+    assert abs(float(mine["rt_evaluations"].iloc[0]) - theirs_rt) <= 1e-9
+    # Fixed budget: GWO on sparse at 500 evaluations, median over runs of best / f_opt.
+    g = data[(data["algorithm_name"] == "gwo-small") & (data["function_name"] == "sparse")]
+    within = g[g["evaluations"] <= 500].groupby("run_id")["raw_y"].min()
+    values = np.sort((within / f_opt).to_numpy())
+    theirs_fb = float(values[(len(values) - 1) // 2])  # the median of 3 (an order statistic)
+    fb = fixed_budget(runs, conv, optima, np.array([500.0]))
+    mine_fb = float(fb[(fb["planner"] == "gwo-small") & (fb["scenario"] == "sparse")]["median"]
+                    .iloc[0])
+    assert np.isfinite(mine_fb) and abs(mine_fb - theirs_fb) <= 1e-9
