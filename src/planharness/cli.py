@@ -138,7 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p_exp = sub.add_parser("export", help="export the results tables")
     p_exp.add_argument("dir", type=Path, help="an output folder of harness run")
-    p_exp.add_argument("--format", choices=("csv", "parquet") + EXPORT_FORMATS, default="csv",
+    p_exp.add_argument("--format", choices=("csv", "parquet", *EXPORT_FORMATS), default="csv",
                        help="csv or parquet (the tables); plannerarena (OMPL benchmark logs, "
                             "one per scenario); ioh (IOHprofiler's format, for IOHanalyzer)")
     p_exp.add_argument("--to", type=Path, default=None, metavar="DIR",

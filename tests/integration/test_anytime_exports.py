@@ -229,3 +229,26 @@ def test_iohinspector_loads_the_ioh_export_and_agrees_with_planharness(results: 
     mine_fb = float(fb[(fb["planner"] == "gwo-small") & (fb["scenario"] == "sparse")]["median"]
                     .iloc[0])
     assert np.isfinite(mine_fb) and abs(mine_fb - theirs_fb) <= 1e-9
+
+
+def test_the_report_has_the_anytime_section(results: Path) -> None:
+    from planharness.analysis.anytime import ert_table, runtime_table
+
+    proc = harness("report", str(results))
+    assert proc.returncode == 0, proc.stderr
+    text = (results / "report.md").read_text()
+    assert "## Anytime: fixed targets and fixed budgets" in text
+    for name in ("anytime_runtime_ecdf", "anytime_fixed_budget_evaluations",
+                 "anytime_fixed_budget_seconds", "anytime_profiles"):
+        assert (results / "figures" / f"{name}.png").stat().st_size > 0
+    table = pd.read_csv(results / "tables" / "anytime_ert.csv")
+    runs, conv = _stored(results)
+    with ResultStore(results / "results.sqlite", create=False) as store:
+        optima = store.scenarios().set_index("scenario")["optimum"].to_dict()
+    again = ert_table(runtime_table(runs, conv, optima))
+    assert len(table) == 2 * 4 * 7
+    np.testing.assert_allclose(table["ert_evaluations"], again["ert_evaluations"], rtol=1e-12)
+    # A* on sparse: its one row reaches (1 + 0.2) L* at its own expansions.
+    row = table[(table["planner"] == "astar") & (table["scenario"] == "sparse")
+                & (table["epsilon"] == 0.2)].iloc[0]
+    assert row["successes"] == 3 and row["ert_evaluations"] == 132

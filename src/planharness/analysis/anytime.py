@@ -37,7 +37,7 @@ UNITS = {"evaluations": ("rt_evaluations", "budget_evaluations"),
          "seconds": ("rt_seconds", "budget_seconds")}
 
 
-def targets(optimum: float, epsilons: Sequence[float] = EPSILONS) -> np.ndarray:
+def targets(optimum: float, epsilons: Sequence[float] | np.ndarray = EPSILONS) -> np.ndarray:
     """``(1 + ε) L*`` for each ε, ``(m,)``."""
     return (1.0 + np.asarray(epsilons, dtype=float)) * float(optimum)
 

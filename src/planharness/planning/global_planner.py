@@ -17,7 +17,7 @@ the returned path with the exact rule and applies the same post-processing to ev
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal, Protocol
 
@@ -64,7 +64,7 @@ class ConvergenceHistory:
         return len(self.iteration)
 
     @classmethod
-    def from_rows(cls, rows: list[tuple[float, ...]]) -> ConvergenceHistory:
+    def from_rows(cls, rows: Sequence[tuple[float, ...]]) -> ConvergenceHistory:
         """Rows of (iteration, evaluations, best cost, best feasible length[, time_s])."""
         if not rows:
             return cls()

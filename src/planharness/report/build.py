@@ -27,6 +27,7 @@ from planharness.analysis.spl import SPL_METRICS, add_spl
 from planharness.analysis.stats import RATE_METRICS, metric_values, summarise, valid_mask
 from planharness.maps.grid import OccupancyGrid
 from planharness.report import document as d
+from planharness.report.anytimesection import add_anytime_section
 from planharness.report.cells import fmt, fmt_ci, fmt_p, label, natural, p_text
 from planharness.report.figures import (
     cd_figure,
@@ -607,6 +608,7 @@ def build_report(out_dir: str | Path) -> list[Path]:
             b.problem_sets()
             for kind in ("plan", "pipeline"):
                 b.kind_section(kind)
+            add_anytime_section(b)
         b.failures()
         b.provenance()
         return b.write()

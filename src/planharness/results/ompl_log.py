@@ -169,8 +169,8 @@ def read_log(path: str | Path) -> Experiment:
     tokens = src.peek().split()
     if len(tokens) >= 2 and tokens[-2] == "enum":
         for _ in range(int(src.next("enum types").split()[0])):
-            name, *values = src.next("'<enum>|<value>|...'").split("|")
-            exp.enums[name] = values
+            enum, *values = src.next("'<enum>|<value>|...'").split("|")
+            exp.enums[enum] = values
     for _ in range(src.count("planner count", "planners")):
         exp.planners.append(_planner(src))
     return exp

@@ -124,7 +124,7 @@ def _experiment_log(scenario: pd.Series, runs: pd.DataFrame, conv: pd.DataFrame,
     budgets = [json.loads(p)["global"]["budget"].get("max_time_s") for p in runs["params"]]
     limits = [b for b in budgets if b is not None]
     times = runs["planning_time_s"].to_numpy(dtype=float)
-    timelimit = max(limits + [float(np.nanmax(times)) if len(times) else 0.0])
+    timelimit = max([*limits, float(np.nanmax(times)) if len(times) else 0.0])
     hosts = sorted({str(w).split(":")[0] for w in runs["worker"] if w})
     props = {"scenario VARCHAR(512)": scenario["scenario"], "suite VARCHAR(512)": meta.get("suite"),
              "map VARCHAR(512)": scenario["map_name"], "optimum REAL": scenario["optimum"],
