@@ -30,7 +30,7 @@ setup text
 2 runs per planner
 0.5 seconds spent to collect the data
 1 enum type
-status|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|Approximate solution|Exact solution|Crash
+{enum}
 1 planners
 geometric_RRTstar
 1 common properties
@@ -40,8 +40,8 @@ solution length REAL
 status ENUM
 time REAL
 2 runs
-13.0; 6; 0.2; 
-; 4; 0.2; 
+{run1}
+{run2}
 2 progress properties for each run
 best cost REAL
 time REAL
@@ -49,7 +49,9 @@ time REAL
 14.0,0.05,;13.0,0.1,;
 inf,0.05,;
 .
-"""
+""".format(enum="status|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
+                "Approximate solution|Exact solution|Crash",
+           run1="13.0; 6; 0.2; ", run2="; 4; 0.2; ")  # a run's values each end in "; "
 
 
 def test_reads_every_part_of_an_ompl_log(tmp_path: Path) -> None:
