@@ -90,21 +90,25 @@ def test_progress_time_cost_paired(benchmark: Any, dense: PlanningQuery) -> None
     pairs = 2 if benchmark.disabled else 30
     on, off = _idbo(True), _idbo(False)
 
-    def paired() -> float:
-        ratios = []
+    def paired() -> tuple[float, float]:
+        ratios, t_on, t_off = [], [], []
         for seed in range(pairs):
             times = []
             for planner in ((on, off) if seed % 2 else (off, on)):
                 t0 = time.perf_counter()
                 planner.plan(dense, PAPER, np.random.default_rng(seed))
                 times.append(time.perf_counter() - t0)
-            t_off, t_on = times if seed % 2 == 0 else times[::-1]
-            ratios.append(t_on / t_off)
-        return float(np.median(ratios)) - 1.0
+            a, b = times if seed % 2 == 0 else times[::-1]  # (off, on)
+            t_off.append(a)
+            t_on.append(b)
+            ratios.append(b / a)
+        # The minima are the least disturbed by other processes on a loaded machine.
+        return float(np.median(ratios)) - 1.0, min(t_on) / min(t_off) - 1.0
 
-    overhead = benchmark.pedantic(paired, rounds=1, iterations=1)
-    benchmark.extra_info["overhead"] = overhead
-    print(f"\nprogress-with-time overhead, median of {pairs} paired ratios: {overhead:+.2%}")
+    median, least = benchmark.pedantic(paired, rounds=1, iterations=1)
+    benchmark.extra_info.update(overhead_median=median, overhead_min=least)
+    print(f"\nprogress-with-time overhead over {pairs} pairs: median of the paired ratios "
+          f"{median:+.2%}, ratio of the fastest runs {least:+.2%}")
 
 
 def test_postprocess_time_prune_polish(benchmark: Any, dense: PlanningQuery) -> None:
