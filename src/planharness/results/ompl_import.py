@@ -45,8 +45,8 @@ def _text(x: Value) -> str | None:
     return x if isinstance(x, str) else str(int(x)) if float(x).is_integer() else str(x)
 
 
-def _run_rows(exp: Experiment, optimum: float | None, scenario: str,
-              suite: str) -> tuple[list[tuple[Any, ...]], list[tuple[Any, ...]],
+def _run_rows(exp: Experiment, optimum: float | None, scenario: str, suite: str,
+              campaign: int) -> tuple[list[tuple[Any, ...]], list[tuple[Any, ...]],
                                    list[tuple[Any, ...]]]:
     """Rows of ``runs``, ``run_values`` and ``convergence`` for one experiment."""
     runs, values, conv = [], [], []
@@ -71,7 +71,7 @@ def _run_rows(exp: Experiment, optimum: float | None, scenario: str,
                                  "config": dict(sorted(block.settings.items())),
                                  "budget": {"max_time_s": exp.time_limit_s or None}},
                       "local": None}
-            runs.append((key, 0, suite, "plan", scenario, block.name, block.name,
+            runs.append((key, campaign, suite, "plan", scenario, block.name, block.name,
                          f"{exp.library.lower()}-log", int(repetition if repetition is not None
                                                            else n),
                          int(seed) if seed is not None else int(float(exp.seed or 0)),
@@ -145,10 +145,11 @@ def _write(db: Path, experiments: list[Experiment], names: list[str], suite: str
            logs: Sequence[str | Path]) -> None:
     with ResultStore(db) as store, store.conn:
         conn = store.conn
-        conn.execute("INSERT INTO campaigns (started_at, finished_at, suite, suite_path, "
+        cur = conn.execute("INSERT INTO campaigns (started_at, finished_at, suite, suite_path, "
                      "executor, workers, runs_planned, runs_skipped, runs_done, runs_failed) "
                      "VALUES (?, ?, ?, ?, 'ompl-import', 0, 0, 0, 0, 0)",
                      (time.time(), time.time(), suite, ";".join(str(p) for p in logs)))
+        campaign = int(cur.lastrowid or 1)
         reps = 0
         all_keys = []
         for exp, scenario in zip(experiments, names, strict=True):
@@ -158,7 +159,7 @@ def _write(db: Path, experiments: list[Experiment], names: list[str], suite: str
                          (scenario, _text(exp.properties.get("map")),
                           _num(exp.properties.get("resolution")), optimum,
                           json.dumps({"id": scenario, "ompl_setup": exp.setup})))
-            runs, values, conv = _run_rows(exp, optimum, scenario, suite)
+            runs, values, conv = _run_rows(exp, optimum, scenario, suite, campaign)
             conn.executemany(
                 "INSERT INTO runs (run_key, campaign, suite, kind, scenario, planner, global_id, "
                 "global_plugin, repetition, seed, status, reason, plan_status, message, params, "

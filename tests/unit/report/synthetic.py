@@ -103,5 +103,5 @@ def _history(conn: Any, key: str, values: dict[str, Any], rng: np.random.Generat
     rows = []
     for it in range(10):
         best = None if final is None or it < start else final * (1 + 0.05 * (9 - it) / 9)
-        rows.append((key, it, 50 * (it + 1), 100.0 - it, best))
-    conn.executemany("INSERT INTO convergence VALUES (?, ?, ?, ?, ?)", rows)
+        rows.append((key, it, 50 * (it + 1), 100.0 - it, best, 0.01 * (it + 1)))
+    conn.executemany("INSERT INTO convergence VALUES (?, ?, ?, ?, ?, ?)", rows)

@@ -22,9 +22,9 @@ def test_nine_scenarios_five_planners_summary_fits_one_screen(tmp_path: Path) ->
     first = next(i for i, line in enumerate(lines) if line.startswith("<details>"))
     assert first <= 40, "\n".join(lines[:first])
     assert lines.index("## Summary") < first
-    # the per-scenario detail in natural order: b6 before b12
+    # the per-scenario detail in natural order: b6 before b12; then the anytime section's
     order = re.findall(r"<details><summary>(b\d+)</summary>", md)
-    assert order == NINE
+    assert order == NINE + NINE
     # Friedman over the scenarios as blocks, with the critical-difference diagram
     ranks = pd.read_csv(out / "tables" / "plan_ranks.csv")
     assert (ranks["blocks"] == 9).all() and (ranks["block"] == "scenarios").all()
