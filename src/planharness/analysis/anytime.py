@@ -178,22 +178,28 @@ def runtime_ecdf(rt: pd.DataFrame, budgets: np.ndarray, unit: str = "evaluations
 
 
 def fixed_budget(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, float],
-                 budgets: np.ndarray, unit: str = "evaluations") -> pd.DataFrame:
+                 budgets: np.ndarray, unit: str = "evaluations", pool: bool = False
+                 ) -> pd.DataFrame:
     """Per (scenario, planner, budget): median and quartiles over runs of the best feasible length
     / L* within the budget, and the share of runs with a feasible path by then.
 
     A run without a feasible path yet counts as infinitely long, so the quartiles are order
     statistics (the inverted CDF, no interpolation between a length and ``inf``). ``unit`` is
-    ``evaluations`` or ``seconds`` (the history's ``time_s``).
+    ``evaluations`` or ``seconds`` (the history's ``time_s``). ``pool``: one curve per planner
+    over the runs of every scenario (each run over its own scenario's L*), ``scenario`` then
+    reading "all scenarios".
     """
     xcol = "evaluations" if unit == "evaluations" else "time_s"
     hist = _histories(conv)
     budgets = np.asarray(budgets, dtype=float)
+    known = runs["scenario"].astype(str).map(lambda s: np.isfinite(optima.get(s, np.nan)))
+    runs = runs[known.to_numpy(dtype=bool)]
+    if pool:
+        runs = runs.assign(_group="all scenarios")
+    else:
+        runs = runs.assign(_group=runs["scenario"])
     rows = []
-    for (scenario, planner), g in runs.groupby(["scenario", "planner"], sort=True):
-        optimum = optima.get(str(scenario))
-        if optimum is None or not np.isfinite(optimum):
-            continue
+    for (group, planner), g in runs.groupby(["_group", "planner"], sort=True):
         values = []
         for run in g.itertuples(index=False):
             h = hist.get(str(run.run_key))
@@ -204,10 +210,11 @@ def fixed_budget(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, fl
             x = h[xcol].to_numpy(dtype=float)
             y = h["best_feasible_length"].to_numpy(dtype=float)
             keep = np.isfinite(x)
-            values.append(value_at_budget(x[keep], y[keep], budgets) / optimum)
+            values.append(value_at_budget(x[keep], y[keep], budgets)
+                          / optima[str(run.scenario)])
         v = np.vstack(values)  # (runs, budgets)
         q1, med, q3 = np.quantile(v, [0.25, 0.5, 0.75], axis=0, method="inverted_cdf")
-        rows.append(pd.DataFrame({"scenario": scenario, "planner": planner, "budget": budgets,
+        rows.append(pd.DataFrame({"scenario": group, "planner": planner, "budget": budgets,
                                   "median": med, "q1": q1, "q3": q3,
                                   "feasible_share": np.isfinite(v).mean(axis=0)}))
     return pd.concat(rows, ignore_index=True) if rows else \

@@ -75,14 +75,18 @@ def add_anytime_section(b: Any) -> None:
                  "Runtime ECDFs aggregated over the targets and scenarios: the share of (run, "
                  "target) pairs reached within a budget, each (scenario, target) weighted "
                  "equally; left in evaluations, right in seconds (log axes).")
+    # report.per_scenario = false (problem sets of thousands of scenarios): one pooled panel
+    # and no per-scenario tables, as the rest of the report does.
+    per_scenario = bool(b.spec.get("per_scenario", True))
     for unit, xcol in (("evaluations", "evaluations"), ("seconds", "time_s")):
         grid = _grid(conv[xcol])
         if grid is None:
             continue
-        fb = fixed_budget(df, conv, optima, grid, unit)
+        fb = fixed_budget(df, conv, optima, grid, unit, pool=not per_scenario)
         if len(fb) and np.isfinite(fb["median"]).any():
             b.figure(fixed_budget_figure(fb, b.colors, unit), f"anytime_fixed_budget_{unit}",
-                     f"Fixed budget: median (line) and quartiles (band) over every run of the "
+                     f"Fixed budget: median (line) and quartiles (band) over every run"
+                     f"{'' if per_scenario else ' of every scenario'} of the "
                      f"best feasible length / L* within a budget of {unit}; a run without a "
                      f"feasible path yet counts as infinitely long, so a curve starts once half "
                      f"the runs have one; L* dashed.")
@@ -103,6 +107,8 @@ def add_anytime_section(b: Any) -> None:
                  f"(1 + {PROFILE_EPSILON:g}) L* is within τ times the best planner's there; "
                  f"left ERT in evaluations, right in seconds; a planner that never reaches "
                  f"the target on a scenario never counts it.")
+    if not per_scenario:
+        return
     b.doc.add(d.Heading("Per-scenario ERT", 3))
     for scenario in natural(ert["scenario"].unique()):
         e = ert[ert["scenario"] == scenario]

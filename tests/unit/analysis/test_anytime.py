@@ -124,3 +124,13 @@ def test_performance_profile_by_hand() -> None:
     # p: best on s1, 2x on s2, fails s3; s4 nobody solves.
     assert prof.loc[("p", 1.0), "fraction"] == 0.25 and prof.loc[("p", 2.0), "fraction"] == 0.5
     assert prof.loc[("q", 1.0), "fraction"] == 0.5 and prof.loc[("q", 2.0), "fraction"] == 0.75
+
+
+def test_fixed_budget_pooled_over_scenarios_uses_each_runs_optimum() -> None:
+    runs, conv, _ = _case()
+    runs.loc[1, "scenario"] = "t"  # run b on a scenario of its own, L* = 5
+    pooled = fixed_budget(runs, conv, {"s": 10.0, "t": 5.0}, np.array([30.0]), pool=True)
+    p = pooled.set_index("planner").loc["p"]
+    assert p["scenario"] == "all scenarios"
+    # a: 10.5 / 10; b: no path (inf): the median of two is the lower one (inverted CDF).
+    assert p["median"] == 1.05 and p["feasible_share"] == 0.5
