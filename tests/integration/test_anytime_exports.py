@@ -84,7 +84,7 @@ def test_the_arena_database_holds_every_run_as_stored(results: Path, arena: Path
     expected = runs.groupby(["scenario", "planner"]).size()
     assert counts.to_dict() == expected.to_dict()
     merged = runs.merge(db, on="run_key", suffixes=("", "_arena"))
-    assert len(merged) == len(runs) == 24
+    assert len(merged) == len(runs) == 2 * (3 * 3 + 1)  # A* is deterministic: one run each
     # Statuses: OMPL's enum, planharness's own value and the run's ok/failed.
     assert (merged["status_arena"] == merged["plan_status"].map(STATUS_TO_OMPL)).all()
     assert (merged["plan_status_arena"] == merged["plan_status"]).all()
@@ -251,4 +251,4 @@ def test_the_report_has_the_anytime_section(results: Path) -> None:
     # A* on sparse: its one row reaches (1 + 0.2) L* at its own expansions.
     row = table[(table["planner"] == "astar") & (table["scenario"] == "sparse")
                 & (table["epsilon"] == 0.2)].iloc[0]
-    assert row["successes"] == 3 and row["ert_evaluations"] == 132
+    assert row["successes"] == row["runs"] == 1 and row["ert_evaluations"] == 132
