@@ -27,6 +27,7 @@ from planharness.analysis.spl import SPL_METRICS, add_spl
 from planharness.analysis.stats import RATE_METRICS, metric_values, summarise, valid_mask
 from planharness.maps.grid import OccupancyGrid
 from planharness.report import document as d
+from planharness.report.anytimesection import add_anytime_section
 from planharness.report.cells import fmt, fmt_ci, fmt_p, label, natural, p_text
 from planharness.report.figures import (
     cd_figure,
@@ -416,7 +417,8 @@ class _Builder:
                             f"{kind}_{m}", f"{self.label(m)} per planner and scenario "
                             f"(successful runs; each point a seed{'; log axis' if log else ''}).")
         if kind == "plan":
-            conv = self.conv[self.conv["kind"] == "plan"]
+            # Imported OMPL logs may count no evaluations: their progress is in seconds only.
+            conv = self.conv[(self.conv["kind"] == "plan") & self.conv["evaluations"].notna()]
             if len(conv):
                 optima = {str(k): float(v) for k, v in self.scenarios["optimum"].items()
                           if v is not None and np.isfinite(v)}
@@ -503,6 +505,8 @@ class _Builder:
         if scenario not in self.scenarios.index:
             return
         row = self.scenarios.loc[scenario]
+        if row["occ"] is None:  # imported from OMPL logs: no map to draw on
+            return
         grid = _grid(row)
         rep = int(df["repetition"].min())
         items = []
@@ -604,6 +608,7 @@ def build_report(out_dir: str | Path) -> list[Path]:
             b.problem_sets()
             for kind in ("plan", "pipeline"):
                 b.kind_section(kind)
+            add_anytime_section(b)
         b.failures()
         b.provenance()
         return b.write()
