@@ -673,6 +673,33 @@ def compiled() -> bool:
     return _get("segments_free") is not None
 
 
+#: Plugins' loops compiled by :func:`plugin_kernel`, by the Python function.
+_plugin_loops: dict[Callable[..., Any], Kernel] = {}
+
+
+def plugin_kernel(loop: Callable[..., Any]) -> Callable[[], Kernel | None]:
+    """A plugin's own hot loop under this module's choice: the returned getter gives ``loop``
+    compiled by numba (once per process, cached on disk) when :func:`compiled` is true, and
+    ``None`` otherwise, so the plugin runs its numpy reference. ``PLANHARNESS_NUMBA=0`` and
+    :func:`select` therefore switch plugins' kernels with the core's, and a plugin need not know
+    how numba is found or cached. ``loop`` may use only what numba compiles (``math``, arrays).
+    """
+    def get() -> Kernel | None:
+        if not compiled():
+            return None
+        kernel = _plugin_loops.get(loop)
+        if kernel is None:
+            import numba
+
+            try:
+                kernel = numba.njit(cache=True, nogil=True)(loop)
+            except RuntimeError:  # no writable cache directory anywhere: compile in memory
+                kernel = numba.njit(cache=False, nogil=True)(loop)
+            _plugin_loops[loop] = kernel
+        return kernel
+    return get
+
+
 def describe() -> str:
     """What the hot loops run as, for provenance: ``"numba 0.68.1"`` or ``"numpy (why)"``.
 

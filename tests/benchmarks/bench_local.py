@@ -129,3 +129,34 @@ def test_mppi_control_step_1000_samples_30_steps_ten_discs(benchmark: Any) -> No
     obs = _ten_disc_observation(scenario)
     planner.compute_command(obs)  # the clearance lattice, the noise bank, numba's cache
     benchmark(planner.compute_command, obs)
+
+
+def _disc_observation(scenario: Any, m: int) -> Observation:
+    """The robot 5 m into the paper's dynamic-multi map, ``m`` moving discs within 4 m of it."""
+    rng = np.random.default_rng(1)
+    return Observation(time_s=5.0, pose=np.array([5.0, 4.5, 0.6]), velocity=np.array([1.0, 0.1]),
+                       grid=scenario.grid, goal=scenario.goal,
+                       obstacle_positions=np.array([5.0, 4.5]) + rng.uniform(-4, 4, (m, 2)),
+                       obstacle_velocities=rng.uniform(-0.5, 0.5, (m, 2)),
+                       obstacle_radii=np.full(m, 0.5))
+
+
+@pytest.mark.parametrize("kernel", ["numba", "numpy"])
+@pytest.mark.parametrize("discs", [1, 100])
+def test_idwa_step_per_disc(benchmark: Any, discs: int, kernel: str) -> None:
+    """IDWA's step with 1 and with 100 discs near the robot: the cost per added disc is
+    (t(100) − t(1)) / 99 (docs/simulation.md, "Local planners' speed"); ``numpy`` is the
+    reference without the compiled closest-approach loop."""
+    from planharness import kernels
+
+    scenario = load_scenario("paper/dynamic-multi")
+    path, _, _ = shortest_path(scenario.grid, scenario.start, scenario.goal)
+    planner = REGISTRY.planner("idwa")()
+    planner.reset(path, scenario.robot.radius, np.random.default_rng(0))
+    obs = _disc_observation(scenario, discs)
+    previous = kernels.select(kernel == "numba")
+    try:
+        planner.compute_command(obs)  # the clearance lattice; numba's cache
+        benchmark(planner.compute_command, obs)
+    finally:
+        kernels.select(previous)

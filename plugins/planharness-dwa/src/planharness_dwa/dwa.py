@@ -24,12 +24,13 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 
 from planharness._typing import FloatArray, Path
-from planharness.arrays import as_complex, clip
+from planharness.arrays import clip
 from planharness.maps.clearance import clearance_lookup
 from planharness.planning import Command, Observation, PlannerSpecs
 from planharness.scenarios.robot import RobotSpec
 from planharness.sim.kinematics import braking_rollout, rollout
 from planharness_dwa.critics import BUILTIN_CRITICS, Critic, ScoringContext
+from planharness_dwa.kernels import closest_approach
 from planharness_dwa.risk import repulsive_risk, velocity_risk
 from planharness_dwa.subgoal import SubgoalTracker, offset_bends, push_off_obstacles
 
@@ -259,10 +260,10 @@ class DWA:
         if m:
             # Discs first, horizon steps last (m, n, T): numpy is several times slower when a
             # short axis (m = 3) is the innermost one.
-            P = self._obstacles_at(obs, times)  # (m, T) complex
-            gaps = (np.abs(as_complex(traj[..., :2])[None] - P[:, None])
-                    - obs.obstacle_radii[:, None, None] - rr)  # (m, n, T)
-            closest = gaps.min(axis=2)  # (m, n): each disc's closest approach to each sample
+            centres = self._obstacles_at(obs, times)  # (m, T, 2)
+            # Each disc's closest approach to each sample (m, n), and its step: one pass over
+            # (disc, sample, step), compiled when numba is there (planharness_dwa.kernels).
+            closest, k_closest = closest_approach(traj[..., :2], centres, obs.obstacle_radii, rr)
             c_moving = closest.min(axis=0)
             to_disc = obs.obstacle_positions - pose[:2]
             here_moving = float((np.sqrt(to_disc[:, 0] ** 2 + to_disc[:, 1] ** 2)
@@ -276,7 +277,7 @@ class DWA:
         soft = arc_static >= min(c.static_margin, here_static) - 1e-9
         hard = arc_static >= min(HARD_FLOOR, here_static) - 1e-9
         dyn = arc_moving >= need_d
-        risk = (self._risk(obs, traj, V, P, gaps, closest) if (c.adaptive_weights and m)
+        risk = (self._risk(obs, traj, V, centres, k_closest, closest) if (c.adaptive_weights and m)
                 else np.zeros(len(V)))
         ctx = ScoringContext(traj=traj, v=V, w=W, subgoal=subgoal,
                              clearance=np.minimum(c_static, c_moving), risk=risk,
@@ -318,9 +319,9 @@ class DWA:
         w = float(np.clip(np.sign(diff) * self.config.w_max, w_lo, w_hi))
         return Command(0.0, w, {**chosen.scores, "escape": 1.0})
 
-    def _obstacles_at(self, obs: Observation, times: FloatArray) -> np.ndarray:
-        """Disc centres at ``times (T,)`` as complex numbers ``(m, T)``: predicted (IDWA, at
-        constant velocity) or frozen where they are now (DWA)."""
+    def _obstacles_at(self, obs: Observation, times: FloatArray) -> FloatArray:
+        """Disc centres at ``times (T,)``, ``(m, T, 2)``: predicted (IDWA, at constant velocity)
+        or frozen where they are now (DWA)."""
         pos, vel = obs.obstacle_positions, obs.obstacle_velocities
         centres = np.empty((len(pos), len(times), 2))
         if self.config.predict_obstacles:
@@ -328,7 +329,7 @@ class DWA:
             centres[..., 1] = pos[:, 1:] + times * vel[:, 1:]
         else:
             centres[...] = pos[:, None, :]
-        return as_complex(centres)
+        return centres
 
     def _braking_gap(self, obs: Observation, arc: FloatArray) -> FloatArray:
         """Smallest gap (m) to a moving disc along each sample's braking arc ``(n, S, 2)``.
@@ -344,24 +345,20 @@ class DWA:
         times = self._arc_times.get(S)
         if times is None:
             times = self._arc_times[S] = self.config.predict_dt * np.arange(1, S + 1)[::2]
-        P = self._obstacles_at(obs, times)  # (m, S')
-        # The closest distance along each arc first, then the radii: subtracting a constant is
-        # monotone, so the minimum is the same, on a fifth of the values.
-        closest = np.abs(as_complex(arc)[:, ::2][None] - P[:, None]).min(axis=2)  # (m, n)
-        gaps = closest - obs.obstacle_radii[:, None] - self.robot_radius
-        return np.asarray(gaps.min(axis=0), dtype=float)
+        centres = self._obstacles_at(obs, times)  # (m, S', 2)
+        closest, _ = closest_approach(arc[:, ::2], centres, obs.obstacle_radii, self.robot_radius)
+        return np.asarray(closest.min(axis=0), dtype=float)
 
-    def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, P: np.ndarray,
-              gaps: FloatArray, gap: FloatArray) -> FloatArray:
+    def _risk(self, obs: Observation, traj: FloatArray, V: FloatArray, centres: FloatArray,
+              k: np.ndarray, gap: FloatArray) -> FloatArray:
         """r_c = max over discs of c_rep · c_v (docs/paper.md §6, Eq. (29)), each disc taken at its
-        closest approach to the sample's trajectory over the horizon (``gaps (m, n, T)``, whose
-        minimum over the horizon is ``gap (m, n)``; the discs' centres ``P (m, T)`` complex)."""
+        closest approach to the sample's trajectory over the horizon: the gap ``gap (m, n)`` at
+        step ``k (m, n)``, the discs' centres ``centres (m, T, 2)``."""
         c = self.config
-        m, n, _ = gaps.shape
-        k = gaps.argmin(axis=2)  # (m, n): the step of closest approach
+        m, n = k.shape
         state = traj[np.arange(n)[None, :], k]  # (m, n, 3)
-        at = P[np.arange(m)[:, None], k]  # (m, n) complex: each disc at its closest approach
-        rel_x, rel_y = at.real - state[..., 0], at.imag - state[..., 1]  # obstacle − robot
+        at = centres[np.arange(m)[:, None], k]  # (m, n, 2): each disc at its closest approach
+        rel_x, rel_y = at[..., 0] - state[..., 0], at[..., 1] - state[..., 1]  # obstacle − robot
         heading = state[..., 2]
         alpha = np.abs((np.arctan2(rel_y, rel_x) - heading + np.pi) % (2 * np.pi) - np.pi)
         c_rep = repulsive_risk(gap, alpha, c.k_rep, c.rho0)
