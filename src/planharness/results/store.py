@@ -1,5 +1,6 @@
 """The results database: SQLite in WAL mode at ``<out>/results.sqlite``, written only by the
-driver process, one transaction per finished run (docs/results.md documents the schema).
+driver process, one transaction per batch of finished runs (a run is stored whole or not at
+all; docs/results.md documents the schema).
 
 A run whose key is stored is skipped by the next ``harness run``, so an interrupted suite resumes
 and loses nothing; ``planned`` holds the keys of the suite's current expansion, which is what
@@ -241,44 +242,53 @@ class ResultStore:
 
     def put(self, spec: RunSpec, record: RunRecord, campaign: int) -> None:
         """Store one finished run, all of it or nothing (one transaction)."""
+        self.put_many([(spec, record)], campaign)
+
+    def put_many(self, finished: Iterable[tuple[RunSpec, RunRecord]], campaign: int) -> None:
+        """Store a batch of finished runs in one transaction: all of them or none, and one
+        commit (a disk sync) for the batch instead of one per run."""
+        with self.conn:
+            for spec, record in finished:
+                self._put(spec, record, campaign)
+
+    def _put(self, spec: RunSpec, record: RunRecord, campaign: int) -> None:
         params = {"global": planner_description(spec.global_planner),
                   "local": planner_description(spec.local_planner)}
         loc = spec.local_planner
         key = spec.run_key
-        with self.conn:
-            # A run stored again (a retried failure) replaces all of its old rows.
-            for table in ("run_values", "convergence", "arrays", "steps"):
-                self.conn.execute(f"DELETE FROM {table} WHERE run_key=?", (key,))
-            self.conn.execute(
-                "INSERT OR REPLACE INTO runs (run_key, campaign, suite, kind, scenario, planner, "
-                "global_id, global_plugin, local_id, local_plugin, repetition, seed, status, "
-                "reason, plan_status, termination, message, params, obstacles, worker, started_at, "
-                "stored_at, path_source, status_class, extra, provenance) VALUES (?, ?, ?, ?, ?, "
-                "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                (key, campaign, spec.suite, spec.kind, spec.scenario.id, spec.planner,
-                 spec.global_planner.id, spec.global_planner.plugin,
-                 loc.id if loc else None, loc.plugin if loc else None, spec.repetition, spec.seed,
-                 record.status, record.reason, record.text.get("plan_status"),
-                 record.text.get("termination"), record.text.get("message", ""),
-                 json.dumps(canonical(params)), json.dumps(record.obstacles), record.worker,
-                 record.started_at, time.time(), record.text.get("path_source"),
-                 record.status_class, json.dumps(record.extra, sort_keys=True),
-                 json.dumps(record.provenance, sort_keys=True)))
-            self.conn.executemany("INSERT OR REPLACE INTO run_values VALUES (?, ?, ?)",
-                                  ((key, k, _real(v)) for k, v in sorted(record.values.items())))
-            if len(record.history):
-                self.conn.executemany(
-                    "INSERT OR REPLACE INTO convergence (run_key, iteration, evaluations, "
-                    "best_cost, best_feasible_length, time_s) VALUES (?, ?, ?, ?, ?, ?)",
-                    ((key, int(r[0]), int(r[1]), _real(r[2]), _real(r[3]),
-                      _real(r[4]) if len(r) > 4 else None) for r in record.history))
-            self.conn.executemany("INSERT OR REPLACE INTO arrays VALUES (?, ?, ?)",
-                                  ((key, name, _blob(a)) for name, a in record.arrays.items()))
-            if record.steps:
-                cols = [np.asarray(record.steps[c], dtype=float) for c in STEP_COLUMNS]
-                self.conn.executemany(
-                    "INSERT OR REPLACE INTO steps VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                    ((key, n, *(_real(c[n]) for c in cols)) for n in range(len(cols[0]))))
+        # A run stored again (a retried failure) replaces all of its old rows.
+        for table in ("run_values", "convergence", "arrays", "steps"):
+            self.conn.execute(f"DELETE FROM {table} WHERE run_key=?", (key,))
+        self.conn.execute(
+            "INSERT OR REPLACE INTO runs (run_key, campaign, suite, kind, scenario, planner, "
+            "global_id, global_plugin, local_id, local_plugin, repetition, seed, status, "
+            "reason, plan_status, termination, message, params, obstacles, worker, started_at, "
+            "stored_at, path_source, status_class, extra, provenance) VALUES (?, ?, ?, ?, ?, "
+            "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            (key, campaign, spec.suite, spec.kind, spec.scenario.id, spec.planner,
+             spec.global_planner.id, spec.global_planner.plugin,
+             loc.id if loc else None, loc.plugin if loc else None, spec.repetition, spec.seed,
+             record.status, record.reason, record.text.get("plan_status"),
+             record.text.get("termination"), record.text.get("message", ""),
+             json.dumps(canonical(params)), json.dumps(record.obstacles), record.worker,
+             record.started_at, time.time(), record.text.get("path_source"),
+             record.status_class, json.dumps(record.extra, sort_keys=True),
+             json.dumps(record.provenance, sort_keys=True)))
+        self.conn.executemany("INSERT OR REPLACE INTO run_values VALUES (?, ?, ?)",
+                              ((key, k, _real(v)) for k, v in sorted(record.values.items())))
+        if len(record.history):
+            self.conn.executemany(
+                "INSERT OR REPLACE INTO convergence (run_key, iteration, evaluations, "
+                "best_cost, best_feasible_length, time_s) VALUES (?, ?, ?, ?, ?, ?)",
+                ((key, int(r[0]), int(r[1]), _real(r[2]), _real(r[3]),
+                  _real(r[4]) if len(r) > 4 else None) for r in record.history))
+        self.conn.executemany("INSERT OR REPLACE INTO arrays VALUES (?, ?, ?)",
+                              ((key, name, _blob(a)) for name, a in record.arrays.items()))
+        if record.steps:
+            cols = [np.asarray(record.steps[c], dtype=float) for c in STEP_COLUMNS]
+            self.conn.executemany(
+                "INSERT OR REPLACE INTO steps VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                ((key, n, *(_real(c[n]) for c in cols)) for n in range(len(cols[0]))))
 
     # -- reading ---------------------------------------------------------------------------
     def stored_keys(self, *, keep_failed: bool = True,

@@ -1,5 +1,12 @@
 """The driver: expand a suite, skip what is stored, run the rest on an executor, store each
-record as it arrives (one transaction per run), and show progress.
+batch of records as it arrives (one transaction per batch), and show progress.
+
+Runs go to the executor in batches (:func:`batch_size`: about :data:`BATCH_S` of work each, so a
+message and a commit are paid per batch, not per run), and only a bounded window of batches is
+in flight (:data:`IN_FLIGHT_PER_SLOT` per worker slot): a campaign of any size streams, and the
+driver never holds more than the window's records. An executor with ``submit_batch`` (both
+built-ins) keeps fault isolation per run inside a batch (a run that kills its worker fails
+alone); any other ``concurrent.futures.Executor`` gets one run per task.
 
 Only this process writes the database, and only one driver works on a folder at a time
 (:mod:`planharness.runner.lock`). Every planned run is stored exactly once per ``harness run``:
@@ -15,10 +22,11 @@ stored, the campaign is marked interrupted, and the CLI exits 130 or 143.
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import time
 from collections.abc import Iterator
-from concurrent.futures import Future, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -30,7 +38,7 @@ from planharness.planning.query import PlanningQuery
 from planharness.registry import PluginRegistry
 from planharness.results.provenance import provenance
 from planharness.results.store import DB_NAME, ResultStore
-from planharness.runner.isolation import RunKilled, WorkerDied, WorkerError
+from planharness.runner.isolation import Fault, RunKilled, WorkerDied, WorkerError
 from planharness.runner.lock import folder_lock
 from planharness.runner.run import run_one
 from planharness.runner.signals import Terminated, terminate_on_sigterm
@@ -147,25 +155,16 @@ def _run(suite: SuiteSpec, registry: PluginRegistry, store: ResultStore, out_dir
     try:
         with _progress(show_progress, len(runs), len(runs) - len(pending)) as bar, \
                 factory.open(workers, scheduler) as pool:
-            futures: dict[Future[RunRecord], RunSpec] = {
-                pool.submit(run_one, spec): spec for spec in pending}
-            for fut in as_completed(futures):
-                spec = futures[fut]
-                try:
-                    record = fut.result()
-                except Exception as exc:  # the worker, not the planner, failed
-                    record = failure_record(spec, exc)
-                if not isinstance(record, RunRecord):  # a third-party executor's mistake
-                    record = failure_record(spec, TypeError(
-                        f"the executor returned {type(record).__name__}, not a RunRecord"))
-                store.put(spec, record, campaign)
-                done += 1
-                failed += record.status != "ok"
-                if record.status_class in INFRA_FAILURES:
-                    infra += 1
-                    lost.append(f"{spec.planner} on {spec.scenario.id} rep {spec.repetition}: "
-                                f"{record.status_class}: {record.reason}")
-                bar.advance(failed)
+            for finished in _stream(pool, pending, workers):
+                store.put_many(finished, campaign)
+                for spec, record in finished:
+                    done += 1
+                    failed += record.status != "ok"
+                    if record.status_class in INFRA_FAILURES:
+                        infra += 1
+                        lost.append(f"{spec.planner} on {spec.scenario.id} rep "
+                                    f"{spec.repetition}: {record.status_class}: {record.reason}")
+                bar.advance(failed, len(finished))
     except (KeyboardInterrupt, Terminated):
         interrupted = True
         raise
@@ -174,6 +173,78 @@ def _run(suite: SuiteSpec, registry: PluginRegistry, store: ResultStore, out_dir
                            done=done, failed=failed, interrupted=interrupted)
     return RunSummary(out_dir, len(runs), len(runs) - len(pending), done, failed, 0,
                       time.perf_counter() - t0, tuple(lost), infra)
+
+
+#: Seconds of work a batch aims at: a message and a commit cost well under a millisecond, so
+#: this amortises them, and the last batches still balance across the workers.
+BATCH_S = 0.2
+#: Most runs in one batch (also bounds the records the driver holds per batch).
+MAX_BATCH = 64
+#: Batches in flight per worker slot: one running, one waiting, so no worker idles between them.
+IN_FLIGHT_PER_SLOT = 2
+
+
+def batch_size(mean_run_s: float | None, remaining: int, slots: int) -> int:
+    """Runs in the next batch: about :data:`BATCH_S` of work at the mean run time seen so far
+    (2 before any is seen), at most :data:`MAX_BATCH`, and small enough that the remaining runs
+    still make four batches per slot (so the end of a suite is shared out evenly)."""
+    size = 2 if mean_run_s is None else int(BATCH_S / max(mean_run_s, 1e-4))
+    return max(1, min(size, MAX_BATCH, math.ceil(remaining / (4 * max(slots, 1)))))
+
+
+def _stream(pool: Any, pending: list[RunSpec],
+            workers: int) -> Iterator[list[tuple[RunSpec, RunRecord]]]:
+    """Run ``pending`` on ``pool`` and yield each batch's ``(spec, record)`` pairs as it ends."""
+    batched = callable(getattr(pool, "submit_batch", None))
+    capacity = getattr(pool, "capacity", None)
+    in_flight: dict[Future[Any], list[RunSpec]] = {}
+    position, total_s, seen = 0, 0.0, 0
+
+    def fill() -> None:
+        nonlocal position
+        slots = int(capacity()) if callable(capacity) else workers
+        while position < len(pending) and len(in_flight) < IN_FLIGHT_PER_SLOT * max(slots, 1):
+            size = batch_size(total_s / seen if seen else None, len(pending) - position,
+                              slots) if batched else 1
+            chunk = pending[position:position + size]
+            position += len(chunk)
+            fut = pool.submit_batch(run_one, [(spec,) for spec in chunk]) if batched else \
+                pool.submit(run_one, chunk[0])
+            in_flight[fut] = chunk
+
+    fill()
+    while in_flight:
+        finished, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+        for fut in finished:
+            chunk = in_flight.pop(fut)
+            pairs = list(zip(chunk, _records(fut, chunk, batched), strict=True))
+            for _, record in pairs:
+                wall = record.values.get("wall_s")
+                if isinstance(wall, float):
+                    total_s, seen = total_s + wall, seen + 1
+            yield pairs
+        fill()
+
+
+def _records(fut: Future[Any], chunk: list[RunSpec], batched: bool) -> list[RunRecord]:
+    """One stored record per run of ``chunk`` from its finished future."""
+    try:
+        outcomes = fut.result() if batched else [fut.result()]
+    except Exception as exc:  # the task as a whole was lost (dask's KilledWorker, ...)
+        return [failure_record(spec, exc) for spec in chunk]
+    if not isinstance(outcomes, list) or len(outcomes) != len(chunk):
+        bad = TypeError(f"the executor returned {type(outcomes).__name__} for a batch of "
+                        f"{len(chunk)} runs")
+        return [failure_record(spec, bad) for spec in chunk]
+    records = []
+    for spec, outcome in zip(chunk, outcomes, strict=True):
+        if isinstance(outcome, Fault):  # the worker, not the planner, failed
+            outcome = failure_record(spec, outcome.error)
+        if not isinstance(outcome, RunRecord):  # a third-party executor's mistake
+            outcome = failure_record(spec, TypeError(
+                f"the executor returned {type(outcome).__name__}, not a RunRecord"))
+        records.append(outcome)
+    return records
 
 
 def _put_meta(store: ResultStore, suite: SuiteSpec) -> None:
@@ -193,9 +264,9 @@ class _Bar:
     def __init__(self, progress: Any = None, task: Any = None) -> None:
         self.progress, self.task = progress, task
 
-    def advance(self, failed: int) -> None:
+    def advance(self, failed: int, runs: int = 1) -> None:
         if self.progress is not None:
-            self.progress.update(self.task, advance=1, failed=failed)
+            self.progress.update(self.task, advance=runs, failed=failed)
 
 
 @contextmanager

@@ -14,14 +14,14 @@ only cover a dask worker lost for other reasons.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, Future
 from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
 from typing import Any
 
 from planharness.errors import ConfigError
-from planharness.runner.isolation import IsolatedPool, call_isolated, unwrap
+from planharness.runner.isolation import IsolatedPool, call_isolated, call_isolated_batch, unwrap
 
 #: Times dask may re-run a task whose dask worker was lost before it reports ``KilledWorker``.
 DASK_ALLOWED_FAILURES = 1
@@ -75,18 +75,46 @@ def process_executor(workers: int, scheduler: str | None = None) -> Iterator[Exe
 
 
 class _IsolatedClient(Executor):
-    """A dask client executor whose tasks run in the dask worker's supervised process."""
+    """A dask client executor whose tasks run in the dask worker's supervised process.
 
-    def __init__(self, inner: Executor, memory_bytes: int) -> None:
-        self.inner, self.memory_bytes = inner, memory_bytes
+    :meth:`submit_batch` sends each map to the cluster once (``client.scatter`` with
+    ``broadcast``, so every worker holds it before its first task, and a worker that joins later
+    copies it from a peer); the tasks carry only the maps' digests (:mod:`.shipping`).
+    """
+
+    def __init__(self, client: Any, memory_bytes: int) -> None:
+        self.client, self.memory_bytes = client, memory_bytes
+        self.inner = client.get_executor(pure=False)  # pure=False: equal arguments, two runs
+        self.scattered: dict[str, Any] = {}
+
+    def capacity(self) -> int:
+        """Runs the cluster can run at once now: its workers' threads (at least 1)."""
+        return max(1, int(sum(self.client.nthreads().values())))
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
-        inner = self.inner.submit(call_isolated, fn, args, self.memory_bytes)
+        return self._relay(self.inner.submit(call_isolated, fn, args, self.memory_bytes))
+
+    def submit_batch(self, fn: Callable[..., Any],
+                     batch: Sequence[tuple[Any, ...]]) -> Future[list[Any]]:
+        """``fn(*args)`` for each ``args`` of ``batch`` in one task: one outcome per call, a
+        result or a :class:`~planharness.runner.isolation.Fault`."""
+        from planharness.runner.shipping import pack
+
+        data, grids = pack(list(batch))
+        for key in grids.keys() - self.scattered.keys():
+            self.scattered[key] = self.client.scatter(grids[key], broadcast=True, hash=False)
+        refs = {key: self.scattered[key] for key in grids}
+        return self._relay(self.inner.submit(call_isolated_batch, fn, data, refs,
+                                             self.memory_bytes), batch=True)
+
+    @staticmethod
+    def _relay(inner: Future[Any], batch: bool = False) -> Future[Any]:
         outer: Future[Any] = Future()
 
         def relay(done: Future[Any]) -> None:
             try:
-                outer.set_result(unwrap(done.result()))
+                value = done.result()
+                outer.set_result(value if batch else unwrap(value))
             except BaseException as exc:  # the run's fault, or dask's KilledWorker
                 outer.set_exception(exc)
 
@@ -128,8 +156,7 @@ def dask_executor(workers: int, scheduler: str | None = None) -> Iterator[Execut
                                    dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
-        # pure=False: two runs with equal arguments are still two runs.
-        yield _IsolatedClient(client.get_executor(pure=False), worker_memory())
+        yield _IsolatedClient(client, worker_memory())
     finally:
         client.close()
         if cluster is not None:

@@ -30,11 +30,12 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
 from typing import Any
 
+from planharness.runner.shipping import pack
 from planharness.runner.worker import HEADER, write_message
 
 #: Seconds past a run's ``timeout_s`` before the parent kills its worker (the worker's own
@@ -87,6 +88,8 @@ class Slot:
         self.rfd = self.wfd = -1
         self.starts = 0
         self.ready_info: dict[str, Any] = {}
+        #: Digests of the maps the current worker process holds (:mod:`.shipping`).
+        self.grids: set[str] = set()
 
     # -- life cycle ----------------------------------------------------------------------------
     def start(self) -> None:
@@ -105,6 +108,7 @@ class Slot:
             os.close(from_child_w)
         self.rfd, self.wfd = from_child_r, to_child_w
         self.starts += 1
+        self.grids = set()
         kind, payload = self._receive(time.monotonic() + STARTUP_TIMEOUT_S, "starting")
         if kind != "ready":
             self.stop()
@@ -145,19 +149,44 @@ class Slot:
              deadline_s: float | None = None) -> Any:
         """Run ``fn(*args)`` in the worker; raise :class:`WorkerDied`, :class:`RunKilled` or
         :class:`WorkerError` if it did not come back with a result."""
-        if not self.alive():
-            self.start()
-        try:
-            write_message(self.wfd, (fn, args))
-        except BrokenPipeError:
-            raise self._died("before the job started") from None
-        end = time.monotonic() + deadline_s if deadline_s is not None else math.inf
-        kind, payload = self._receive(end, "running")
-        if kind == "error":
-            raise WorkerError(str(payload))
-        if getattr(payload, "retire", False):  # the worker no longer trusts its memory and exits
-            self.stop()
-        return payload
+        return unwrap(self.call_many(fn, [args], [deadline_s])[0])
+
+    def call_many(self, fn: Callable[..., Any], batch: Sequence[tuple[Any, ...]],
+                  deadlines: Sequence[float | None] | None = None) -> list[Any]:
+        """Run ``fn(*args)`` for each ``args`` of ``batch`` in the worker, in one message.
+
+        Returns one outcome per call: its result, or a :class:`Fault` carrying
+        :class:`WorkerDied`, :class:`RunKilled` or :class:`WorkerError`. Each call has its own
+        deadline, counted from the end of the one before. A call that kills or
+        retires the worker costs that call alone: the rest of the batch goes to a fresh one.
+        ``deadlines`` (seconds, ``None``: none) default to :func:`job_deadline` of each call.
+        """
+        limits = list(deadlines) if deadlines is not None else [job_deadline(a) for a in batch]
+        out: list[Any] = []
+        while len(out) < len(batch):
+            rest = batch[len(out):]
+            if not self.alive():
+                self.start()
+            data, grids = pack(list(rest))
+            new = {key: grid for key, grid in grids.items() if key not in self.grids}
+            try:
+                write_message(self.wfd, (fn, data, new))
+            except BrokenPipeError:
+                out.append(Fault(self._died("before the job started")))
+                continue
+            self.grids.update(new)
+            for limit in limits[len(out):]:
+                end = time.monotonic() + limit if limit is not None else math.inf
+                try:
+                    kind, payload = self._receive(end, "running")
+                except (WorkerDied, RunKilled) as exc:  # the process is gone
+                    out.append(Fault(exc))
+                    break
+                out.append(Fault(WorkerError(str(payload))) if kind == "error" else payload)
+                if getattr(payload, "retire", False):  # the worker no longer trusts its memory
+                    self.stop()
+                    break
+        return out
 
     def _died(self, when: str) -> WorkerDied:
         proc = self.proc
@@ -233,8 +262,9 @@ class IsolatedPool(Executor):
     """``workers`` slots, each a thread that feeds jobs to its own worker process."""
 
     def __init__(self, workers: int, memory_bytes: int = 0) -> None:
-        self._jobs: queue.SimpleQueue[tuple[Future[Any], Callable[..., Any], tuple[Any, ...]]
-                                      | None] = queue.SimpleQueue()
+        self._jobs: queue.SimpleQueue[tuple[Future[Any], Callable[..., Any],
+                                            list[tuple[Any, ...]], bool] | None] = \
+            queue.SimpleQueue()
         self._slots = [Slot(memory_bytes) for _ in range(workers)]
         self._threads = [threading.Thread(target=self._serve, args=(slot,), daemon=True,
                                           name=f"planharness-slot-{n}")
@@ -247,13 +277,27 @@ class IsolatedPool(Executor):
     def slots(self) -> list[Slot]:
         return list(self._slots)
 
+    def capacity(self) -> int:
+        """Jobs that run at once: one per slot."""
+        return len(self._slots)
+
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         if kwargs:
             raise TypeError("IsolatedPool.submit takes positional arguments only")
+        return self._put(fn, [args], single=True)
+
+    def submit_batch(self, fn: Callable[..., Any],
+                     batch: Sequence[tuple[Any, ...]]) -> Future[list[Any]]:
+        """``fn(*args)`` for each ``args`` of ``batch`` in one slot, one message: the future's
+        result is one outcome per call, a result or a :class:`Fault` (:meth:`Slot.call_many`)."""
+        return self._put(fn, list(batch), single=False)
+
+    def _put(self, fn: Callable[..., Any], batch: list[tuple[Any, ...]],
+             single: bool) -> Future[Any]:
         if self._closed:
             raise RuntimeError("cannot submit to a closed pool")
         future: Future[Any] = Future()
-        self._jobs.put((future, fn, args))
+        self._jobs.put((future, fn, batch, single))
         return future
 
     def _serve(self, slot: Slot) -> None:
@@ -261,11 +305,12 @@ class IsolatedPool(Executor):
             job = self._jobs.get()
             if job is None:
                 return
-            future, fn, args = job
+            future, fn, batch, single = job
             if not future.set_running_or_notify_cancel():
                 continue
             try:
-                future.set_result(slot.call(fn, args, job_deadline(args)))
+                outcomes = slot.call_many(fn, batch)
+                future.set_result(unwrap(outcomes[0]) if single else outcomes)
             except BaseException as exc:  # every fault reaches the caller through its future
                 future.set_exception(exc)
 
@@ -307,14 +352,28 @@ class Fault:
 def call_isolated(fn: Callable[..., Any], args: tuple[Any, ...], memory_bytes: int = 0) -> Any:
     """Run ``fn(*args)`` in this process's own supervised worker (a dask task's body); a worker
     that died, overran or failed comes back as a :class:`Fault`."""
+    return _in_dask_slot(fn, [args], memory_bytes)[0]
+
+
+def call_isolated_batch(fn: Callable[..., Any], data: bytes, grids: dict[str, Any],
+                        memory_bytes: int = 0) -> list[Any]:
+    """A dask task's body for a batch packed by :func:`~planharness.runner.shipping.pack`:
+    ``grids`` are its maps, scattered to the cluster once; one outcome per call
+    (:meth:`Slot.call_many`)."""
+    from planharness.runner.shipping import unpack
+
+    return _in_dask_slot(fn, unpack(data, grids), memory_bytes)
+
+
+def _in_dask_slot(fn: Callable[..., Any], batch: list[tuple[Any, ...]],
+                  memory_bytes: int) -> list[Any]:
+    # One supervised process per dask worker process: a dask worker with several threads runs
+    # its tasks one at a time here (docs/cluster.md starts workers with --nthreads 1).
     global _DASK_SLOT
     with _DASK_LOCK:
         if _DASK_SLOT is None:
             _DASK_SLOT = Slot(memory_bytes)
-        try:
-            return _DASK_SLOT.call(fn, args, job_deadline(args))
-        except (WorkerDied, RunKilled, WorkerError) as exc:
-            return Fault(exc)
+        return _DASK_SLOT.call_many(fn, batch)
 
 
 def unwrap(value: Any) -> Any:

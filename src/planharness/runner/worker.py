@@ -10,8 +10,11 @@ it). Before it says it is ready it sets its limits and warms up, so no run pays 
 - it imports the plugins, builds the registry and loads the compiled kernels
   (:func:`planharness.runner.warmup.warm_up`).
 
-Then it serves jobs until its input closes: read a pickled ``(function, args)``, call it, write
-back ``("done", result)`` or ``("error", text)``. Its stdout goes to /dev/null, so nothing a
+Then it serves jobs until its input closes: read a pickled ``(function, batch, maps)`` (a batch
+of argument tuples packed by :mod:`planharness.runner.shipping`, and the maps this process does
+not hold yet), call the function on each argument tuple in turn and write back one
+``("done", result)`` or ``("error", text)`` per call as soon as it is done, so a death mid-batch
+loses only the call that was running. Its stdout goes to /dev/null, so nothing a
 planner prints can corrupt the protocol, which runs over two dedicated pipes.
 """
 
@@ -91,6 +94,9 @@ def serve(rfd: int, wfd: int, memory_bytes: int) -> int:
         write_message(wfd, ("error", f"warm-up failed: {type(exc).__name__}: {exc}"))
         return 1
     write_message(wfd, ("ready", info))
+    from planharness.runner.shipping import unpack
+
+    grids: dict[str, Any] = {}  # every map this process was sent: a suite has a handful
     while True:
         try:
             job = read_message(rfd)
@@ -98,22 +104,32 @@ def serve(rfd: int, wfd: int, memory_bytes: int) -> int:
             return EXIT_PIPE_LOST
         if job is None:
             return 0
-        fn, args = job
-        result: Any = None
-        try:
-            result = fn(*args)
-            answer: tuple[str, Any] = ("done", result)
-            body = pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL)
-        except BaseException as exc:  # anything the job raised, or a result that cannot be sent
-            tb = traceback.extract_tb(exc.__traceback__)
-            where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
-            body = pickle.dumps(("error", f"{type(exc).__name__}: {exc}{where}"[:2000]))
-        try:
-            _write(wfd, body)
-        except OSError:  # the job closed or broke the pipe: the parent sees this process die
-            return EXIT_PIPE_LOST
-        if getattr(result, "retire", False):  # the job no longer trusts this process's memory
-            return 0
+        fn, batch, new_grids = job
+        grids.update(new_grids)
+        for args in unpack(batch, grids):
+            sent, result = _answer(wfd, fn, args)
+            if not sent:
+                return EXIT_PIPE_LOST
+            if getattr(result, "retire", False):  # the job no longer trusts this memory
+                return 0
+
+
+def _answer(wfd: int, fn: Any, args: tuple[Any, ...]) -> tuple[bool, Any]:
+    """Call ``fn(*args)``, write its answer, and say whether the pipe took it (and the result)."""
+    result: Any = None
+    try:
+        result = fn(*args)
+        answer: tuple[str, Any] = ("done", result)
+        body = pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL)
+    except BaseException as exc:  # anything the job raised, or a result that cannot be sent
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
+        body = pickle.dumps(("error", f"{type(exc).__name__}: {exc}{where}"[:2000]))
+    try:
+        _write(wfd, body)
+    except OSError:  # the job closed or broke the pipe: the parent sees this process die
+        return False, result
+    return True, result
 
 
 if __name__ == "__main__":

@@ -100,3 +100,59 @@ def test_the_pool_finishes_every_job_and_leaves_no_process() -> None:
     for pid in pids:
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)
+
+
+def test_a_batch_loses_only_the_call_that_killed_its_worker(slot: Slot) -> None:
+    from planharness.runner.isolation import Fault
+
+    out = slot.call_many(abs, [(-1,), (-2,)])
+    assert out == [1, 2]
+    out = slot.call_many(_call, [(abs, -1), (_sigkill,), (abs, -3), (_raise,), (abs, -5)])
+    assert out[0] == 1 and out[2] == 3 and out[4] == 5
+    assert isinstance(out[1], Fault) and isinstance(out[1].error, WorkerDied)
+    assert isinstance(out[3], Fault) and isinstance(out[3].error, WorkerError)
+
+
+def test_a_batch_call_past_its_deadline_is_killed_and_the_rest_run(slot: Slot) -> None:
+    from planharness.runner.isolation import Fault
+
+    out = slot.call_many(_call, [(_swallow_forever,), (abs, -2)], [0.5, None])
+    assert isinstance(out[0], Fault) and isinstance(out[0].error, RunKilled)
+    assert out[1] == 2
+
+
+def test_each_map_goes_to_a_worker_process_once(slot: Slot) -> None:
+    import numpy as np
+
+    from planharness.maps.grid import OccupancyGrid
+
+    grid = OccupancyGrid(np.zeros((3, 4), dtype=bool))
+    slot.call(abs, (0,))  # a live worker
+    pid = slot.call(os.getpid, ())
+    assert slot.call_many(_shape, [(grid,), (grid,)]) == [(3, 4), (3, 4)]
+    assert grid.digest() in slot.grids
+    # The second batch carries only the map's digest; the worker resolves it from its own copy.
+    assert slot.call(_shape, (OccupancyGrid(np.zeros((3, 4), dtype=bool)),)) == (3, 4)
+    assert slot.call(os.getpid, ()) == pid
+
+
+def test_the_pool_runs_batches_with_one_outcome_per_call() -> None:
+    from planharness.runner.isolation import Fault
+
+    pool = IsolatedPool(2)
+    try:
+        futures = [pool.submit_batch(_call, [(abs, -n), (_sigkill,), (abs, n)]) for n in range(4)]
+        for n, fut in enumerate(futures):
+            out = fut.result(timeout=120)
+            assert out[0] == out[2] == n and isinstance(out[1], Fault)
+        assert pool.capacity() == 2
+    finally:
+        pool.shutdown()
+
+
+def _call(fn: object, *args: object) -> object:
+    return fn(*args)  # type: ignore[operator]
+
+
+def _shape(grid: object) -> tuple[int, int]:
+    return grid.shape  # type: ignore[attr-defined,no-any-return]
