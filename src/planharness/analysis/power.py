@@ -18,7 +18,8 @@ def min_p(n_x: int, n_y: int | None = None) -> float:
         return min(1.0, 2.0 / 2.0 ** n_x) if n_x > 0 else 1.0
     if n_x <= 0 or n_y <= 0:
         return 1.0
-    return min(1.0, 2.0 / math.comb(n_x + n_y, n_x))
+    # int / int: the binomial overflows a float for large groups, the quotient does not.
+    return min(1.0, 2 / math.comb(n_x + n_y, n_x))
 
 
 def power_note(repetitions: int, alpha: float, *, paired: bool, family: int = 1) -> str:
