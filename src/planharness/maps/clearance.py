@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from planharness._typing import FloatArray
 from planharness.arrays import clip
 from planharness.maps.grid import OccupancyGrid
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 _HALF_DIAGONAL = np.sqrt(0.5)
 
@@ -72,6 +75,8 @@ def distance_field(grid: OccupancyGrid) -> FloatArray:
     field = grid._cache.get("distance_field")
     if field is None:
         free = ~grid.padded()
+        from scipy import ndimage  # here: importing it costs every command half a second
+
         field = ndimage.distance_transform_edt(free)[1:-1, 1:-1] * grid.resolution
         field.setflags(write=False)
         grid._cache["distance_field"] = field
@@ -85,6 +90,8 @@ def _occupied_tree(grid: OccupancyGrid) -> tuple[cKDTree, FloatArray]:
         rows, cols = np.nonzero(pad)
         # Padded index (r, c) is cell (r - 1, c - 1), whose centre is at (c - 0.5, r - 0.5).
         centers = np.stack([cols - 0.5, rows - 0.5], axis=1).astype(float)
+        from scipy.spatial import cKDTree
+
         cached = (cKDTree(centers), centers)
         grid._cache["occupied_tree"] = cached
     return cached

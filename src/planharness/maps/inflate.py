@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from scipy import ndimage
 
 from planharness.maps.grid import OccupancyGrid
 
@@ -50,5 +49,7 @@ def inflate(grid: OccupancyGrid, radius: float, mode: InflationMode = "conservat
         raise ValueError(f"mode must be 'conservative' or 'center', got {mode!r}")
     structure = gap < r
     padded = np.pad(grid.occ, reach, constant_values=True)  # the border counts as occupied
+    from scipy import ndimage  # here: importing it costs every command a quarter second
+
     grown = ndimage.binary_dilation(padded, structure=structure)
     return grid.with_occ(grown[reach:-reach, reach:-reach], name=f"{grid.name}+r{radius:g}")
