@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from planharness.maps.clearance import clearance
 from planharness.maps.grid import OccupancyGrid
 from planharness.pipeline import run_pipeline
 from planharness.planning.budget import Budget
@@ -80,6 +81,8 @@ def _interned(scenario: Scenario) -> Scenario:
     grid = _GRIDS.get(key)
     if grid is None:
         grid = _GRIDS[key] = frozen_grid(scenario.grid)
+        # The clearance metric's obstacle tree, built here, before any run's timer starts.
+        clearance(grid, scenario.start[None])
     return dataclasses.replace(scenario, grid=grid)
 
 

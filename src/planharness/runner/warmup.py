@@ -28,8 +28,10 @@ def warm_up() -> dict[str, Any]:
     """Load the registry and run each compiled kernel once on a tiny map; returns what was done
     and how long it took (``{"kernels": ..., "warm_up_s": ...}``)."""
     from planharness import kernels
+    from planharness.maps.clearance import clearance, distance_field
     from planharness.maps.collision import path_free
     from planharness.maps.grid import OccupancyGrid
+    from planharness.maps.inflate import inflate
     from planharness.optimize.costs import sampled_violation
 
     t0 = time.perf_counter()
@@ -37,9 +39,18 @@ def warm_up() -> dict[str, Any]:
     # first job is unpickled.
     import planharness.runner.run  # noqa: F401
 
-    registry()
+    reg = registry()
     grid = OccupancyGrid(np.array([[False, True], [False, False]]))
     path = np.array([[0.5, 0.5], [1.5, 1.5], [0.5, 1.5]])
     path_free(grid, path)
     sampled_violation(grid, path[None])
+    # The lazily imported parts of scipy the metrics and maps use (a fifth of a second each).
+    clearance(grid, path)
+    distance_field(grid)
+    inflate(grid, 0.1)
+    for entry in reg.metrics:
+        try:
+            entry.item(grid, path)
+        except Exception:  # noqa: S112 - a plugin's metric may refuse a 2 x 2 map; runs will tell
+            continue
     return {"kernels": kernels.describe(), "warm_up_s": time.perf_counter() - t0}
