@@ -51,6 +51,6 @@ def warm_up() -> dict[str, Any]:
     for entry in reg.metrics:
         try:
             entry.item(grid, path)
-        except Exception:  # noqa: S112 - a plugin's metric may refuse a 2 x 2 map; runs will tell
+        except Exception:  # a plugin's metric may refuse a 2 x 2 map; its runs will tell
             continue
     return {"kernels": kernels.describe(), "warm_up_s": time.perf_counter() - t0}
