@@ -70,7 +70,7 @@ def dask_cluster(tmp: Path, workers: int = 2) -> Iterator[str]:
                   for _ in range(workers)]
         from distributed import Client
 
-        with Client(address, timeout="60s") as client:
+        with Client(address, timeout="60s") as client:  # type: ignore[no-untyped-call]
             client.wait_for_workers(workers, timeout=120)
             # Each worker's supervised process starts (imports, kernels) before the timing.
             client.run(_warm)
@@ -87,12 +87,19 @@ def _warm() -> None:
     call_isolated(abs, (1,))
 
 
-def run(suite: Path, out: Path, *args: str) -> float:
-    """Wall seconds of ``harness run SUITE --out OUT ARGS --fresh --no-report --quiet``."""
-    t0 = time.perf_counter()
+def _cpu() -> float:
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
+def run(suite: Path, out: Path, *args: str) -> tuple[float, float]:
+    """Wall seconds of ``harness run SUITE --out OUT ARGS --fresh --no-report --quiet``, and the
+    CPU seconds of its process tree (the driver and its worker processes; a dask cluster's
+    workers are not its children, so there only the driver's)."""
+    t0, c0 = time.perf_counter(), _cpu()
     subprocess.run([HARNESS, "run", str(suite), "--out", str(out), "--fresh", "--no-report",
                     "--quiet", *args], check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, _cpu() - c0
 
 
 def planning_s(out: Path) -> tuple[int, float, float]:
@@ -107,32 +114,51 @@ def planning_s(out: Path) -> tuple[int, float, float]:
     return int(n), float(own), float(wall)
 
 
-def contenders(suite: Path, rounds: int, tmp: Path) -> dict[str, list[tuple[float, Path]]]:
-    """``-j 1``, ``-j 2`` and a two-worker dask cluster, interleaved over ``rounds``."""
-    times: dict[str, list[tuple[float, Path]]] = {"-j 1": [], "-j 2": [], "dask (2 workers)": []}
+Timing = dict[str, list[tuple[float, float, Path]]]
+
+
+def contenders(suite: Path, rounds: int, tmp: Path, one: Path | None = None) -> Timing:
+    """``-j 1``, ``-j 2`` and a two-worker dask cluster, interleaved over ``rounds``; with
+    ``one`` (the same suite cut to two runs) each process contender also runs that, under
+    ``NAME start-up``, to tell the fixed start-up from the cost per run."""
+    times: Timing = {"-j 1": [], "-j 2": [], "dask (2 workers)": []}
     with dask_cluster(tmp) as address:
         for r in range(rounds):
             for name, args in (("-j 1", ["-j", "1"]), ("-j 2", ["-j", "2"]),
                                ("dask (2 workers)", ["--scheduler", address, "-j", "2"])):
                 out = tmp / f"{name.split()[0].strip('-')}-{r}"
-                times[name].append((run(suite, out, *args), out))
+                times[name].append((*run(suite, out, *args), out))
                 print(f"  round {r + 1} {name}: {times[name][-1][0]:.2f} s", flush=True)
+                if one is not None and not name.startswith("dask"):
+                    out = tmp / f"{name.split()[0].strip('-')}-{r}-one"
+                    times.setdefault(f"{name} start-up", []).append((*run(one, out, *args), out))
     return times
 
 
-def report(times: dict[str, list[tuple[float, Path]]]) -> None:
-    base = statistics.median(t for t, _ in times["-j 1"])
-    print("| contender | median wall s | runs/s | harness ms/run (outside the planner) | "
-          "ratio to -j 1 |")
+def report(times: Timing) -> None:
+    base = statistics.median(t for t, _, _ in times["-j 1"])
+    print("| contender | median wall s | runs/s | harness CPU ms/run | ratio to -j 1 |")
     print("|---|---|---|---|---|")
     for name, rows in times.items():
-        wall = statistics.median(t for t, _ in rows)
-        n, own, _ = planning_s(rows[0][1])
-        slots = 1 if name == "-j 1" else 2
-        # Everything the harness adds: start-up, messages, checks, metrics, SQLite; per run,
-        # per worker slot (the planner's own seconds taken out).
-        harness_ms = 1e3 * (wall * slots - own) / n
-        print(f"| {name} | {wall:.2f} | {n / wall:.0f} | {harness_ms:.2f} | {wall / base:.2f} |")
+        if name.endswith("start-up"):
+            continue
+        wall = statistics.median(t for t, _, _ in rows)
+        cpu = statistics.median(c for _, c, _ in rows)
+        n, own, _ = planning_s(rows[0][2])
+        # Everything the harness adds per run (messages, input checks, metrics, SQLite): its
+        # process tree's CPU less the planners' own seconds, past the fixed start-up that the
+        # one-run suite measures (a dask cluster's workers are not ours to count).
+        harness = "-"
+        if f"{name} start-up" in times:
+            one = times[f"{name} start-up"]
+            cpu1 = statistics.median(c for _, c, _ in one)
+            n1, own1, _ = planning_s(one[0][2])
+            harness = f"{1e3 * ((cpu - own) - (cpu1 - own1)) / (n - n1):.2f}"
+        print(f"| {name} | {wall:.2f} | {n / wall:.0f} | {harness} | {wall / base:.2f} |")
+    for name, rows in times.items():
+        if name.endswith("start-up"):
+            print(f"{name} (a two-run suite): {statistics.median(t for t, _, _ in rows):.2f} s "
+                  f"wall, {statistics.median(c for _, c, _ in rows):.2f} s CPU")
 
 
 def cmd_trivial(args: argparse.Namespace) -> None:
@@ -140,11 +166,13 @@ def cmd_trivial(args: argparse.Namespace) -> None:
         tmp = Path(d)
         suite = tmp / "trivial.toml"
         suite.write_text(TRIVIAL.format(runs=args.runs))
+        one = tmp / "one.toml"
+        one.write_text(TRIVIAL.format(runs=2))  # two: so -j 2 starts both its workers
         print(f"{args.runs} runs of exact on paper/static-dense, {args.rounds} rounds; load "
               f"average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
-        times = contenders(suite, args.rounds, tmp)
+        times = contenders(suite, args.rounds, tmp, one)
         report(times)
-        n, own, wall = planning_s(times["-j 1"][0][1])
+        n, own, wall = planning_s(times["-j 1"][0][2])
         print(f"inside the worker: the run's timer {1e3 * wall / n:.2f} ms/run, of which the "
               f"planner {1e3 * own / n:.2f} ms")
 

@@ -180,14 +180,18 @@ def _run(suite: SuiteSpec, registry: PluginRegistry, store: ResultStore, out_dir
 BATCH_S = 0.2
 #: Most runs in one batch (also bounds the records the driver holds per batch).
 MAX_BATCH = 64
+#: Weight of each finished run in the recent mean run time (an exponential moving average):
+#: suites list fast plans before slow episodes, so the batch size must follow within a few runs.
+RECENT = 0.2
 #: Batches in flight per worker slot: one running, one waiting, so no worker idles between them.
 IN_FLIGHT_PER_SLOT = 2
 
 
 def batch_size(mean_run_s: float | None, remaining: int, slots: int) -> int:
-    """Runs in the next batch: about :data:`BATCH_S` of work at the mean run time seen so far
-    (2 before any is seen), at most :data:`MAX_BATCH`, and small enough that the remaining runs
-    still make four batches per slot (so the end of a suite is shared out evenly)."""
+    """Runs in the next batch: about :data:`BATCH_S` of work at the recent mean run time
+    (:data:`RECENT`; 2 before any is seen), at most :data:`MAX_BATCH`, and small enough that
+    the remaining runs still make four batches per slot (so the end of a suite is shared out
+    evenly)."""
     size = 2 if mean_run_s is None else int(BATCH_S / max(mean_run_s, 1e-4))
     return max(1, min(size, MAX_BATCH, math.ceil(remaining / (4 * max(slots, 1)))))
 
@@ -198,14 +202,14 @@ def _stream(pool: Any, pending: list[RunSpec],
     batched = callable(getattr(pool, "submit_batch", None))
     capacity = getattr(pool, "capacity", None)
     in_flight: dict[Future[Any], list[RunSpec]] = {}
-    position, total_s, seen = 0, 0.0, 0
+    position = 0
+    mean_s: float | None = None
 
     def fill() -> None:
         nonlocal position
         slots = int(capacity()) if callable(capacity) else workers
         while position < len(pending) and len(in_flight) < IN_FLIGHT_PER_SLOT * max(slots, 1):
-            size = batch_size(total_s / seen if seen else None, len(pending) - position,
-                              slots) if batched else 1
+            size = batch_size(mean_s, len(pending) - position, slots) if batched else 1
             chunk = pending[position:position + size]
             position += len(chunk)
             fut = pool.submit_batch(run_one, [(spec,) for spec in chunk]) if batched else \
@@ -221,7 +225,7 @@ def _stream(pool: Any, pending: list[RunSpec],
             for _, record in pairs:
                 wall = record.values.get("wall_s")
                 if isinstance(wall, float):
-                    total_s, seen = total_s + wall, seen + 1
+                    mean_s = wall if mean_s is None else (1 - RECENT) * mean_s + RECENT * wall
             yield pairs
         fill()
 
