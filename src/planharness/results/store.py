@@ -143,6 +143,7 @@ class ResultStore:
 
     def __init__(self, path: str | Path, *, create: bool = True) -> None:
         self.path = Path(path)
+        self._params_cache: dict[tuple[int, int], tuple[Any, str]] = {}
         if not create and not self.path.exists():
             raise UserError(f"{self.path}: no results database here (run `harness run` first)")
         if self.path.exists():
@@ -251,9 +252,20 @@ class ResultStore:
             for spec, record in finished:
                 self._put(spec, record, campaign)
 
+    def _params(self, spec: RunSpec) -> str:
+        """The run's planners as canonical JSON, worked out once per planner pair: a suite has
+        a handful of pairs and tens of thousands of runs."""
+        key = (id(spec.global_planner), id(spec.local_planner))
+        hit = self._params_cache.get(key)
+        # The refs are kept beside the text, so their ids cannot be reused while cached.
+        if hit is None:
+            params = {"global": planner_description(spec.global_planner),
+                      "local": planner_description(spec.local_planner)}
+            hit = self._params_cache[key] = ((spec.global_planner, spec.local_planner),
+                                             json.dumps(canonical(params)))
+        return hit[1]
+
     def _put(self, spec: RunSpec, record: RunRecord, campaign: int) -> None:
-        params = {"global": planner_description(spec.global_planner),
-                  "local": planner_description(spec.local_planner)}
         loc = spec.local_planner
         key = spec.run_key
         # A run stored again (a retried failure) replaces all of its old rows.
@@ -270,7 +282,7 @@ class ResultStore:
              loc.id if loc else None, loc.plugin if loc else None, spec.repetition, spec.seed,
              record.status, record.reason, record.text.get("plan_status"),
              record.text.get("termination"), record.text.get("message", ""),
-             json.dumps(canonical(params)), json.dumps(record.obstacles), record.worker,
+             self._params(spec), json.dumps(record.obstacles), record.worker,
              record.started_at, time.time(), record.text.get("path_source"),
              record.status_class, json.dumps(record.extra, sort_keys=True),
              json.dumps(record.provenance, sort_keys=True)))

@@ -90,6 +90,7 @@ class Slot:
         self.ready_info: dict[str, Any] = {}
         #: Digests of the maps the current worker process holds (:mod:`.shipping`).
         self.grids: set[str] = set()
+        self._buffer = bytearray()  # read from the worker, not yet taken
 
     # -- life cycle ----------------------------------------------------------------------------
     def start(self) -> None:
@@ -109,6 +110,7 @@ class Slot:
         self.rfd, self.wfd = from_child_r, to_child_w
         self.starts += 1
         self.grids = set()
+        self._buffer = bytearray()
         kind, payload = self._receive(time.monotonic() + STARTUP_TIMEOUT_S, "starting")
         if kind != "ready":
             self.stop()
@@ -208,8 +210,10 @@ class Slot:
         return str(kind), payload
 
     def _read(self, n: int, end: float, what: str) -> bytes:
-        chunks, left = [], n
-        while left:
+        # Everything the pipe holds is read at once and kept: a batch's answers often arrive
+        # together, and one read (one GIL hand-off, at most a switch interval when the driver's
+        # other threads are busy) per many answers keeps the worker from blocking on a full pipe.
+        while len(self._buffer) < n:
             wait = end - time.monotonic()
             if wait <= 0:
                 self.stop(kill=True)
@@ -217,14 +221,15 @@ class Slot:
             try:
                 if not select.select([self.rfd], [], [], min(wait, 3600.0))[0]:
                     continue
-                chunk = os.read(self.rfd, min(left, 1 << 20))
+                chunk = os.read(self.rfd, 1 << 20)
             except OSError:  # the pipe was closed under us: treat as a death
                 chunk = b""
             if not chunk:
                 raise self._died("while " + what)
-            chunks.append(chunk)
-            left -= len(chunk)
-        return b"".join(chunks)
+            self._buffer += chunk
+        out = bytes(self._buffer[:n])
+        del self._buffer[:n]
+        return out
 
 
 _KEEPER: queue.SimpleQueue[tuple[Callable[[], Any], Future[Any]]] | None = None
