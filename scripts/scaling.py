@@ -32,24 +32,25 @@ ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 HARNESS = str(BIN / "harness")
 
-TRIVIAL = """
-[suite]
-name = "trivial"
-seed = 1
-repetitions = {runs}
+def trivial_suite(runs: int) -> str:
+    """``runs`` one-run problems for ``exact`` (deterministic: one run per problem) on the 20 x 20
+    paper map, start and goal drawn from its free cells with a fixed seed."""
+    import numpy as np
 
-[[scenario]]
-id = "dense"
-map = "paper/static-dense"
-start = [0.5, 0.5]
-goal = [19.5, 19.5]
+    from planharness.maps import load_map
 
-[[planner]]
-plugin = "exact"
-
-[report]
-optimum = false
-"""
+    grid = load_map("paper/static-dense")
+    rows, cols = np.nonzero(~grid.occ)
+    # Cell centres in the world frame (row 0 is the bottom row, resolution 1 m).
+    free = np.column_stack([cols + 0.5, rows + 0.5])
+    rng = np.random.default_rng(1)
+    text = ['[suite]\nname = "trivial"\nseed = 1\n\n[[planner]]\nplugin = "exact"\n\n'
+            '[report]\noptimum = false\n']
+    for n in range(runs):
+        a, b = rng.choice(len(free), size=2, replace=False)
+        text.append(f'\n[[scenario]]\nid = "p{n}"\nmap = "paper/static-dense"\n'
+                    f"start = [{free[a][0]}, {free[a][1]}]\ngoal = [{free[b][0]}, {free[b][1]}]\n")
+    return "".join(text)
 
 
 @contextmanager
@@ -165,10 +166,10 @@ def cmd_trivial(args: argparse.Namespace) -> None:
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         suite = tmp / "trivial.toml"
-        suite.write_text(TRIVIAL.format(runs=args.runs))
+        suite.write_text(trivial_suite(args.runs))
         one = tmp / "one.toml"
-        one.write_text(TRIVIAL.format(runs=2))  # two: so -j 2 starts both its workers
-        print(f"{args.runs} runs of exact on paper/static-dense, {args.rounds} rounds; load "
+        one.write_text(trivial_suite(2))  # two: so -j 2 starts both its workers
+        print(f"{args.runs} problems for exact on paper/static-dense, {args.rounds} rounds; load "
               f"average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
         times = contenders(suite, args.rounds, tmp, one)
         report(times)
@@ -194,7 +195,7 @@ def cmd_startup(args: argparse.Namespace) -> None:
 
     with tempfile.TemporaryDirectory() as d:
         suite_path = Path(d) / "trivial.toml"
-        suite_path.write_text(TRIVIAL.format(runs=50))
+        suite_path.write_text(trivial_suite(50))
         specs = expand(load_suite(suite_path, load_registry()))
         slot = Slot()
         t0 = time.perf_counter()
