@@ -19,6 +19,7 @@ import pandas as pd
 
 from planharness.plugins import load_registry
 from planharness.runner.drive import run_suite
+from planharness.suites.expand import expand
 from planharness.suites.load import load_suite
 from tests.integration.test_executors import rows
 
@@ -43,7 +44,10 @@ params = { n_pop = 20 }
 budget = { max_iterations = 15 }
 
 [[planner]]
-plugin = "astar"
+id = "ssa-small"
+plugin = "ssa"
+params = { n_pop = 20 }
+budget = { max_iterations = 15 }
 
 [[planner]]
 id = "hill-climbing"
@@ -109,7 +113,8 @@ def test_a_suite_survives_a_killed_worker_of_a_real_cluster(tmp_path: Path) -> N
     path = tmp_path / "cluster.toml"
     path.write_text(SUITE)
     registry = load_registry()
-    planned = 3 * 40
+    planned = len(expand(load_suite(path, registry)))
+    assert planned == 3 * 40
     db = tmp_path / "dask" / "results.sqlite"
     with dask_cluster(tmp_path, workers=2) as (address, workers):
         run = subprocess.Popen(

@@ -31,7 +31,8 @@ def test_the_driver_streams_a_bounded_window_of_batches(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
     path.write_text('[suite]\nname = "s"\nseed = 1\nrepetitions = 60\n\n[[scenario]]\n'
                     'id = "dense"\nmap = "paper/static-dense"\nstart = [0.5, 0.5]\n'
-                    'goal = [19.5, 19.5]\n\n[[planner]]\nplugin = "astar"\n\n[report]\n'
+                    'goal = [19.5, 19.5]\n\n[[planner]]\nplugin = "gwo"\nparams = { n_pop = 10 }\n'
+                    'budget = { max_iterations = 2 }\n\n[report]\n'
                     'optimum = false\n')
     specs = expand(load_suite(path, load_registry()))
 

@@ -25,7 +25,9 @@ start = [0.5, 0.5]
 goal = [19.5, 19.5]
 
 [[planner]]
-plugin = "astar"
+plugin = "gwo"
+params = { n_pop = 10 }
+budget = { max_iterations = 3 }
 
 [report]
 optimum = false
