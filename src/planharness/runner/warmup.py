@@ -35,10 +35,6 @@ def warm_up() -> dict[str, Any]:
     from planharness.optimize.costs import sampled_violation
 
     t0 = time.perf_counter()
-    # The run module (the pipeline, planning and simulation layers) loads now, not when the
-    # first job is unpickled.
-    import planharness.runner.run  # noqa: F401
-
     reg = registry()
     grid = OccupancyGrid(np.array([[False, True], [False, False]]))
     path = np.array([[0.5, 0.5], [1.5, 1.5], [0.5, 1.5]])

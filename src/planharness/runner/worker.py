@@ -90,6 +90,9 @@ def serve(rfd: int, wfd: int, memory_bytes: int) -> int:
 
     try:
         info = warm_up()
+        # The run module (the pipeline, planning and simulation layers) loads before the worker
+        # says ready, not when its first job is unpickled.
+        import planharness.runner.run  # noqa: F401
     except Exception as exc:
         write_message(wfd, ("error", f"warm-up failed: {type(exc).__name__}: {exc}"))
         return 1
