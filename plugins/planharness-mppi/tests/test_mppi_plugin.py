@@ -86,7 +86,7 @@ def test_disc_kernel_agrees_with_the_numpy_reference(keep: float) -> None:
     hit, cost = kernels.disc_costs(x, y, speed, centres, reach, keep, 1.2, 2.5)
     assert hit_np.any() and not hit_np.all()
     np.testing.assert_array_equal(hit, hit_np)
-    np.testing.assert_allclose(cost, cost_np, rtol=1e-5, atol=1e-5)
+    assert cost.tobytes() == cost_np.tobytes()  # the same bits, not only close
 
 
 def test_progress_only_moves_forward() -> None:

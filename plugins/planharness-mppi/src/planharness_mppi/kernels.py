@@ -4,8 +4,8 @@ With 1,000 samples × 30 steps × 10 discs the numpy code makes ten passes of a 
 operations over 30,000 values; the numba loop touches each (sample, step, disc) once and takes
 the square root only inside a disc's influence. numba is optional (``pip install
 "planharness-mppi[fast]"``); ``PLANHARNESS_NUMBA=0`` selects numpy, as for the core kernels. The
-collision flags are identical; the costs agree to rounding (the loop sums in step order, numpy
-pairwise), which the tests check.
+numpy code does the loop's operations in its types and order, so both give the same bits,
+which a test checks.
 """
 
 from __future__ import annotations
@@ -50,15 +50,27 @@ def disc_costs_numpy(x: Array, y: Array, speed: Array, centres: Array,
         ``Σ`` over steps and discs of ``(reach_v − max(gap, 0))²`` where positive, ``reach_v``
         the speed-scaled influence.
     """
-    K = x.shape[1]
-    hit = np.zeros(K, dtype=bool)
-    cost = np.zeros(K)
-    scaled = influence + stop_gain * speed * speed
-    for j in range(len(reach)):  # m discs: a loop of m passes over (T, K), each vectorised
-        gap = np.hypot(x - centres[j, :, :1], y - centres[j, :, 1:]) - reach[j]
-        hit |= gap.min(axis=0) < keep
-        intrusion = np.maximum(scaled - np.maximum(gap, 0.0), 0.0)
-        cost += (intrusion * intrusion).sum(axis=0)
+    # Every operation in the loop's types and order (numba: float32 distances, float64 once
+    # a Python float joins), so both give the same bits: distances and gaps in float32, the
+    # influence in float64, and the sum over (step, disc) in the loop's order, which numpy's
+    # reduction over the leading axis of a C-ordered array keeps (row after row).
+    T, K = x.shape
+    m = len(reach)
+    top = max(0.0, float(speed.max())) if speed.size else 0.0
+    widest = max(influence + stop_gain * top * top, keep)
+    outer = reach.astype(np.float64) + widest  # (m,)
+    cx = np.ascontiguousarray(centres[:, :, 0].T)[:, :, None]  # (T, m, 1) float32
+    cy = np.ascontiguousarray(centres[:, :, 1].T)[:, :, None]
+    dx = x[:, None, :] - cx  # (T, m, K) float32
+    dy = y[:, None, :] - cy
+    d2 = dx * dx + dy * dy
+    inside = d2.astype(np.float64) < (outer * outer)[None, :, None]
+    gap = np.sqrt(d2) - reach[None, :, None]  # float32
+    hit = (inside & (gap.astype(np.float64) < keep)).any(axis=(0, 1))
+    vk = speed.astype(np.float64)[:, None, :]
+    e = influence + stop_gain * vk * vk - np.maximum(gap, np.float32(0.0)).astype(np.float64)
+    terms = np.where(inside & (e > 0.0), e * e, 0.0)  # (T, m, K)
+    cost = np.ascontiguousarray(terms).reshape(T * m, K).sum(axis=0) if T * m else np.zeros(K)
     return hit, cost
 
 
