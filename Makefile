@@ -29,8 +29,8 @@ run: setup
 ablation: setup
 	$(VENV)/bin/harness run suites/ablation.toml
 
-# Every global planner on 116 problems of the ten shipped MovingAI maps (4,292 runs; 13 minutes
-# measured on 2 cores shared with other jobs, load 7-12) into reports/movingai/: per-map and
+# Every global planner on 116 problems of the ten shipped MovingAI maps (4,292 runs; about 4 minutes
+# on 2 idle cores, 13 when shared with other jobs) into reports/movingai/: per-map and
 # per-bucket tables.
 movingai: setup
 	$(VENV)/bin/harness run suites/movingai.toml
