@@ -96,6 +96,12 @@ def _histories(conv: pd.DataFrame) -> dict[str, pd.DataFrame]:
     return {str(k): g for k, g in conv.groupby("run_key", sort=False)}
 
 
+def _has_target(optimum: float | None) -> bool:
+    # No optimum, or a problem whose start is its goal (L* = 0, as in MovingAI's bucket 0): no
+    # target (1 + eps) L* to reach and no ratio, so its runs are left out.
+    return optimum is not None and bool(np.isfinite(optimum)) and optimum > 0
+
+
 def runtime_table(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, float],
                   epsilons: Sequence[float] = EPSILONS) -> pd.DataFrame:
     """One row per (run, ε): whether and when the run reached ``(1 + ε) L*``.
@@ -103,7 +109,7 @@ def runtime_table(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, f
     ``runs`` holds ``run_key``, ``scenario``, ``planner``, ``repetition`` (and optionally
     ``status``, ``evaluations``, ``planning_time_s`` as the run's budget); ``conv`` the history
     rows (``run_key``, ``evaluations``, ``time_s``, ``best_feasible_length``). Runs of scenarios
-    without a finite optimum are left out. A failed run (``status`` not ``ok``) never succeeds.
+    without a finite, positive optimum are left out. A failed run (``status`` not ``ok``) never succeeds.
     Budgets: the run's ``evaluations`` and ``planning_time_s``, else its last history row's.
     """
     hist = _histories(conv)
@@ -111,7 +117,7 @@ def runtime_table(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, f
     frames = []
     for run in runs.itertuples(index=False):
         optimum = optima.get(str(run.scenario))
-        if optimum is None or not np.isfinite(optimum):
+        if optimum is None or not _has_target(optimum):
             continue
         goal = targets(optimum, eps)
         h = hist.get(str(run.run_key))
@@ -192,7 +198,7 @@ def fixed_budget(runs: pd.DataFrame, conv: pd.DataFrame, optima: Mapping[str, fl
     xcol = "evaluations" if unit == "evaluations" else "time_s"
     hist = _histories(conv)
     budgets = np.asarray(budgets, dtype=float)
-    known = runs["scenario"].astype(str).map(lambda s: np.isfinite(optima.get(s, np.nan)))
+    known = runs["scenario"].astype(str).map(lambda s: _has_target(optima.get(s)))
     runs = runs[known.to_numpy(dtype=bool)]
     if pool:
         runs = runs.assign(_group="all scenarios")

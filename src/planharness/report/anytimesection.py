@@ -47,8 +47,7 @@ def add_anytime_section(b: Any) -> None:
     """Append the section to the report of builder ``b`` (its frames, figures and tables)."""
     df = b.df[b.df["kind"] == "plan"]
     conv = b.conv[b.conv["kind"] == "plan"]
-    # A problem whose start is its goal (L* = 0; MovingAI's bucket 0 has some) has no target
-    # (1 + eps) L* to reach and no ratio: it is left out, as a scenario without an optimum is.
+    # Problems without a positive optimum are left out by the analysis functions themselves.
     optima = {str(k): float(v) for k, v in b.scenarios["optimum"].items()
               if v is not None and np.isfinite(v) and v > 0}
     if df.empty or conv.empty or not optima:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -134,3 +136,15 @@ def test_fixed_budget_pooled_over_scenarios_uses_each_runs_optimum() -> None:
     assert p["scenario"] == "all scenarios"
     # a: 10.5 / 10; b: no path (inf): the median of two is the lower one (inverted CDF).
     assert p["median"] == 1.05 and p["feasible_share"] == 0.5
+
+
+def test_a_problem_whose_start_is_its_goal_is_left_out_without_warnings() -> None:
+    runs, conv, _ = _case()
+    runs.loc[2, "scenario"] = "z"  # run c on a problem with L* = 0 (start = goal)
+    optima = {"s": 10.0, "z": 0.0}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no division by zero on the way
+        rt = runtime_table(runs, conv, optima)
+        fb = fixed_budget(runs, conv, optima, np.array([30.0]), pool=True)
+    assert set(rt["scenario"]) == {"s"}
+    assert set(fb["planner"]) == {"p"}
