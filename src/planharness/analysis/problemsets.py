@@ -24,8 +24,11 @@ import pandas as pd
 from planharness.analysis.intervals import bootstrap_ci, wilson
 from planharness.analysis.stats import metric_values
 
-#: Ratios shown per group: the column and the name of its figures.
-RATIOS = (("length_ratio", "ratio"), ("length_ratio_8c", "ratio_8c"))
+#: Ratios shown per group: the column and the name of its figures. ``raw_*``: the planner's own
+#: path, before the suite's post-processing (the harness's pruning), shown beside the
+#: post-processed one so the pruning is never credited to the planner unseen.
+RATIOS = (("length_ratio", "ratio"), ("raw_length_ratio", "raw_ratio"),
+          ("length_ratio_8c", "ratio_8c"), ("raw_length_ratio_8c", "raw_ratio_8c"))
 #: Stands for an infinite ratio inside the bootstrap (percentiles of inf are undefined).
 _BIG = 1e12
 
@@ -59,7 +62,8 @@ def group_summary(df: pd.DataFrame, by: str) -> pd.DataFrame:
 
     Columns: ``by, planner, runs, problems, feasible, feasible_lo, feasible_hi``; per ratio
     (``ratio``: to the exact optimum, ``ratio_8c``: to the published 8-connected one) the
-    median over every run (failure = inf) ``<r>, <r>_lo, <r>_hi`` and over feasible runs
+    median over every run (failure = inf; ``raw_ratio``, ``raw_ratio_8c``: the same for the
+    planner's own path, before post-processing) ``<r>, <r>_lo, <r>_hi`` and over feasible runs
     ``<r>_feasible, <r>_feasible_lo, <r>_feasible_hi, <r>_feasible_n``;
     ``planning_time_s, planning_time_s_lo, planning_time_s_hi`` (median over every run);
     ``spl`` (mean over every run).

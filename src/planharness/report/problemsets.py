@@ -50,8 +50,13 @@ def shown_tables(frame: pd.DataFrame, by: str) -> list[tuple[pd.DataFrame, str]]
                                                 r["feasible_hi"], percent=True)),
             f"Feasible paths per {what}: the rate over every run and problem, with its Wilson "
             f"95 % interval (a deterministic planner runs once per problem).")]
-    for name, title in (("ratio", "the exact any-angle optimum"),
-                        ("ratio_8c", "the published 8-connected optimum")):
+    for name, title in (
+            ("raw_ratio", "the exact any-angle optimum, the planner's own path (raw, before "
+                          "the harness's post-processing)"),
+            ("ratio", "the exact any-angle optimum, after the suite's post-processing (the "
+                      "harness's pruning; compare the raw table)"),
+            ("raw_ratio_8c", "the published 8-connected optimum, the planner's own path (raw)"),
+            ("ratio_8c", "the published 8-connected optimum, after post-processing")):
         if name not in frame or frame[name].isna().all():
             continue
         out.append((_wide(frame, by, lambda r, n=name: _ratio_cell(r[n], r[f"{n}_lo"],
